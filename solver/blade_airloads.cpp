@@ -84,6 +84,11 @@ BladeAirloads::BladeAirloads(const Mesh& mesh, const RotatingFrame& frame, Fligh
     solidity_ *= flight_.blades / (M_PI * flight_.radius * flight_.radius);
 }
 
+double BladeAirloads::stationPitch(std::size_t station) const {
+    const Eigen::Vector3d& t = stations_.at(station).chord0;  // toward the leading edge: nose up is +Z
+    return std::atan2(t.z(), t.y());
+}
+
 std::vector<std::pair<int, Eigen::Matrix3d>> BladeAirloads::iterationDamping() const {
     std::vector<std::pair<int, Eigen::Matrix3d>> blocks;
     for (const Station& s : stations_) {

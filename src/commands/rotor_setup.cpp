@@ -11,6 +11,43 @@
 
 namespace rotor3d {
 
+namespace {
+// [aero] twist_deg interpolated linearly at r/R, held constant outside the planform's stations.
+double planformTwistDeg(const CaseFile& c, double r_over_R) {
+    const auto& r = c.aero.r_over_R;
+    const auto& t = c.aero.twist_deg;
+    if (r.empty()) return 0.0;
+    if (r_over_R <= r.front()) return t.front();
+    for (std::size_t i = 0; i + 1 < r.size(); ++i)
+        if (r_over_R <= r[i + 1]) return t[i] + (t[i + 1] - t[i]) * (r_over_R - r[i]) / (r[i + 1] - r[i]);
+    return t.back();
+}
+
+// The time-domain airloads take each station's pitch from the mesh; [aero] twist_deg only feeds the rigid-blade
+// estimates. A box mesh without the segments' twist under a twisted planform silently flies an untwisted blade:
+// warn when most stations' mesh pitch differs from the planform's by more than a degree.
+void warnTwistMismatch(const RunContext& ctx, const BladeAirloads& airloads, double radius) {
+    const std::size_t n = airloads.stationCount();
+    std::size_t off = 0, worst = 0;
+    double worst_diff = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double mesh_deg = airloads.stationPitch(i) * 180.0 / M_PI;
+        const double diff = mesh_deg - planformTwistDeg(ctx.case_file, airloads.stationRadius(i) / radius);
+        if (std::abs(diff) > 1.0) ++off;
+        if (std::abs(diff) > std::abs(worst_diff)) worst_diff = diff, worst = i;
+    }
+    if (2 * off <= n || ctx.options.quiet) return;
+    const double r = airloads.stationRadius(worst) / radius;
+    fmt::print(stderr,
+               "rotor3d: warning: {}: the mesh's pitch differs from [aero] twist_deg by more than 1 deg at {} of {} "
+               "stations (at r/R = {:.3f}: mesh {:.2f} deg, twist_deg {:.2f} deg). The airloads use the mesh's pitch "
+               "plus the joint command; twist_deg is used only by the rigid-blade estimates. Twist the mesh "
+               "([[mesh.segment]] twist_deg) or make twist_deg match it.\n",
+               ctx.case_file.path.string(), off, n, r, airloads.stationPitch(worst) * 180.0 / M_PI,
+               planformTwistDeg(ctx.case_file, r));
+}
+}  // namespace
+
 RotorCase makeRotorCase(const RunContext& ctx, bool aero, const JointPulse& pulse) {
     const CaseFile& c = ctx.case_file;
     if (!(c.rotor.rpm > 0)) throw InputError(c.path.string() + ": key 'rotor.rpm': " + ctx.options.command + " needs rpm > 0");
@@ -45,6 +82,7 @@ RotorCase makeRotorCase(const RunContext& ctx, bool aero, const JointPulse& puls
         rc.airloads->setUnsteadyModel(parseUnsteadyAirloads(c.flight.unsteady));  // [flight] unsteady
         rc.airloads->setApparentMass(c.flight.apparent_mass);  // [flight] apparent_mass
         rc.solidity = rc.airloads->solidity();
+        warnTwistMismatch(ctx, *rc.airloads, f.radius);
         rc.thrust_normalization = f.density * M_PI * f.radius * f.radius * std::pow(f.omega * f.radius, 2);
     }
     const TransientSection& t = c.transient;
@@ -81,12 +119,7 @@ RotorCase makeRotorCase(const RunContext& ctx, bool aero, const JointPulse& puls
 // Rough C_T for the inflow start: blade-element/momentum with lift slope 5.7 at the 3/4-radius pitch
 // (Leishman 2006 eq. 3.60: C_T = sigma a / 2 (theta_75 / 3 - lambda / 2)), iterated on lambda.
 double rotorThrustGuess(const CaseFile& c, double solidity, double collective) {
-    double twist75 = 0.0;
-    const auto& r = c.aero.r_over_R;
-    for (std::size_t i = 0; i + 1 < r.size(); ++i)
-        if (r[i] <= 0.75 && r[i + 1] >= 0.75)
-            twist75 = c.aero.twist_deg[i] + (c.aero.twist_deg[i + 1] - c.aero.twist_deg[i]) * (0.75 - r[i]) / (r[i + 1] - r[i]);
-    const double theta = collective + twist75 * M_PI / 180.0, a = 5.7;
+    const double theta = collective + planformTwistDeg(c, 0.75) * M_PI / 180.0, a = 5.7;
     double ct = 0.0;
     for (int it = 0; it < 50; ++it) ct = std::max(0.0, solidity * a / 2.0 * (theta / 3.0 - 0.5 * std::sqrt(ct / 2.0)));
     return ct;

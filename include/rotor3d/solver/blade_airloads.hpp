@@ -117,6 +117,10 @@ public:
     // a = 2 pi), lumped equally on its nodes: for the Newton iteration matrix only.
     std::vector<std::pair<int, Eigen::Matrix3d>> iterationDamping() const;
     std::size_t stationCount() const { return stations_.size(); }
+    // Undeformed station geometry: distance from the rotation axis (m) and geometric pitch of the chord line
+    // (rad, nose up +), the pitch the airloads see at zero joint command.
+    double stationRadius(std::size_t station) const { return stations_.at(station).radius; }
+    double stationPitch(std::size_t station) const;
     const std::vector<int>& stationNodes(std::size_t station) const { return stations_.at(station).nodes; }
     // The rigid fit of a station's nodes (what nodalForces uses).
     StationKinematics stationKinematics(std::size_t station, const Eigen::VectorXd& u, const Eigen::VectorXd& v) const;
