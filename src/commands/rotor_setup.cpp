@@ -36,7 +36,7 @@ void warnTwistMismatch(const RunContext& ctx, const BladeAirloads& airloads, dou
         if (std::abs(diff) > 1.0) ++off;
         if (std::abs(diff) > std::abs(worst_diff)) worst_diff = diff, worst = i;
     }
-    if (2 * off <= n || ctx.options.quiet) return;
+    if (2 * off <= n) return;  // printed with --quiet too: it changes what the results mean
     const double r = airloads.stationRadius(worst) / radius;
     fmt::print(stderr,
                "rotor3d: warning: {}: the mesh's pitch differs from [aero] twist_deg by more than 1 deg at {} of {} "

@@ -292,6 +292,7 @@ TEST(BoxTwistSweep, AirloadStationsOfASweptTwistedBladeTakeTheMeshPitch) {
         // 14 - 8 (i - 8) / 24 deg.
         const double theta = k < 8 ? 0.0 : (k == 8 ? 7.0 : 14.0 - 8.0 * (k - 8) / 24.0);
         worst = std::max(worst, std::abs(loads[k].alpha / kDeg - theta));
+        EXPECT_NEAR(airloads.stationPitch(k) / kDeg, theta, 0.01) << k;  // what the twist-mismatch warning reads
     }
     std::printf("swept, twisted blade: 33 stations, worst |alpha - mesh pitch| = %.2e deg\n", worst);
     EXPECT_LT(worst, 0.01);
@@ -351,4 +352,44 @@ TEST(BoxTwistSweep, BadGeometryKeysAreInputErrors) {
         EXPECT_NE(message.str().find(key), std::string::npos) << message.str();
         EXPECT_NE(message.str().find("mesh.segment"), std::string::npos) << message.str();
     }
+}
+
+TEST(BoxTwistSweep, TwistedPlanformOnAnUntwistedMeshWarns) {
+    // The airloads fly the mesh's pitch; [aero] twist_deg feeds only the rigid-blade estimates. A box blade without
+    // segment twist under a -8 deg planform must say so (stderr, also with --quiet); with the mesh twisted to the
+    // same pitch it must not. One revolution at 30 deg steps of the near-rigid hover blade (about 1 s).
+    const std::string base = std::string(ROTOR3D_SOURCE_DIR) + "/tests/verification/data/hover_stiff_blade.toml";
+    std::stringstream buffer;
+    buffer << std::ifstream(base).rdbuf();
+    std::string text = buffer.str();
+    auto replace = [&](std::string& t, const std::string& from, const std::string& to) {
+        const auto at = t.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        t.replace(at, from.size(), to);
+    };
+    replace(text, "twist_deg = [0.0, 0.0]", "twist_deg = [6.0, -2.0]");  // -8 deg from 0.1 R to the tip, 0 at 0.75 R
+    replace(text, "revolutions = 3", "revolutions = 1\nazimuth_step_deg = 30.0");
+    std::string twisted = text;
+    replace(twisted, "size = [0.9, 0.08, 0.008]\norigin = [0.1, -0.04, -0.004]\nelements = [12, 1, 1]\nmaterial = \"stiff\"",
+            "elements = [1, 1, 1]\norigin = [0.1, -0.04, -0.004]\n[[mesh.segment]]\nlength = 0.9\nsize = [0.08, 0.008]\n"
+            "elements = 12\nmaterial = \"stiff\"\npretwist_deg = 6.0\ntwist_deg = -8.0");
+    const auto dir = std::filesystem::temp_directory_path() / "rotor3d_twist_warning";
+    std::filesystem::create_directories(dir);
+    auto stderrOf = [&](const std::string& name, const std::string& content) {
+        const auto file = dir / (name + ".toml"), err = dir / (name + ".err");
+        std::ofstream(file) << content;
+        const std::string cmd = "OMP_WAIT_POLICY=passive " + std::string(ROTOR3D_BINARY) + " transient " + file.string() +
+                                " --quiet --threads 1 --out " + (dir / name).string() + " 2> " + err.string();
+        EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << cmd;
+        std::stringstream e;
+        e << std::ifstream(err).rdbuf();
+        return e.str();
+    };
+    const std::string untwisted_err = stderrOf("untwisted", text);
+    std::printf("untwisted mesh: %s", untwisted_err.c_str());
+    EXPECT_NE(untwisted_err.find("warning"), std::string::npos);
+    EXPECT_NE(untwisted_err.find("twist_deg"), std::string::npos);
+    EXPECT_NE(untwisted_err.find("mesh 0.00 deg"), std::string::npos);  // names the mesh's pitch at the worst station
+    const std::string twisted_err = stderrOf("twisted", twisted);
+    EXPECT_EQ(twisted_err.find("warning"), std::string::npos) << twisted_err;
 }
