@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 #include "rotor3d/aero/free_wake.hpp"
@@ -195,10 +197,12 @@ RigidFreeWakeResult solveRigidFreeWake(FreeWake& wake, const std::vector<FreeWak
     RigidFreeWakeResult result;
     std::vector<RotorCirculationHistory> gamma = wake.circulation();
     const double w = options.circulation_relaxation;
+    const bool trace = std::getenv("ROTOR3D_TRACE_WAKE") != nullptr;  // developer hook: per-iteration changes
     for (int it = 1; it <= options.max_iterations; ++it) {
         const InflowField inflow = wake.bladeInflow();
         const std::vector<RotorCirculationHistory> target = sectionCirculation(wake, blades, controls, options, inflow);
         double largest = 0, change = 0;
+        std::size_t where_k = 0, where_j = 0;
         for (std::size_t q = 0; q < rotor_count; ++q)
             for (std::size_t b = 0; b < gamma[q].size(); ++b)
                 for (std::size_t k = 0; k < gamma[q][b].circulation.size(); ++k)
@@ -206,13 +210,15 @@ RigidFreeWakeResult solveRigidFreeWake(FreeWake& wake, const std::vector<FreeWak
                         double& g = gamma[q][b].circulation[k][j];
                         const double t = target[q][b].circulation[k][j];
                         largest = std::max(largest, std::abs(t));
-                        change = std::max(change, std::abs(t - g));
+                        if (std::abs(t - g) > change) change = std::abs(t - g), where_k = k, where_j = j;
                         g += w * (t - g);
                     }
         wake.setCirculation(gamma);
         result.circulation_change = largest > 0 ? change / largest : 0.0;
         result.wake_change = wake.iterate();
         result.iterations = it;
+        if (trace) std::fprintf(stderr, "wake coupling %d: wake change %.3e R, circulation change %.3e\n", it, result.wake_change, result.circulation_change);
+        if (trace) std::fprintf(stderr, "   largest at azimuth step %zu, panel %zu\n", where_k, where_j);
         if (it >= options.min_iterations && result.wake_change < options.tolerance &&
             result.circulation_change < options.tolerance) {
             result.converged = true;
