@@ -35,6 +35,7 @@ void readStability(const toml::table& t, const std::string& file, StabilitySecti
     s.shaft_fixed_reference = r.boolean("shaft_fixed_reference", false);
     s.floquet_tolerance = r.number("floquet_tolerance", 1e-6, 0.0, 0.1, true, "relative exponent change at the step halving");
     s.floquet_integrator = r.string("floquet_integrator", std::string("magnus4"), {"magnus4", "rk4"});
+    s.hover_start = r.string("hover_start", std::string("static"), {"static", "centrifugal"});
     // Dissimilar blades: one entry per blade (checked against the blade count by the command).
     s.blade_frequency_scale = numberArray(r, "blade_frequency_scale", 1, 0.1, 10.0, "per blade, times the tuned frequency", false);
     s.blade_damping_ratio = numberArray(r, "blade_damping_ratio", 1, 0.0, 1.0, "per blade, added structural damping ratio", false);

@@ -127,9 +127,11 @@ double rotorThrustGuess(const CaseFile& c, double solidity, double collective) {
 
 namespace {
 StaticResult centrifugalState(const RunContext& ctx, const Model& model, const StructuralSystem& system,
-                              const RotatingFrame& frame, double pitch, const Eigen::VectorXd* warm) {
+                              const RotatingFrame& frame, double pitch, const Eigen::VectorXd* warm,
+                              const Eigen::VectorXd* dead_force = nullptr) {
     StaticLoads loads;
     loads.rotation = frame;
+    if (dead_force) loads.dead_force = *dead_force;
     if (model.joint) {
         loads.prescribed = system.zeroState();
         for (int k = 0; k < 6; ++k)
@@ -157,6 +159,43 @@ Eigen::VectorXd rotorStartState(const RunContext& ctx, const RotorCase& rc, doub
     const StaticResult r = centrifugalState(ctx, rc.model, *rc.system, rc.frame, pitch, warm);
     if (!r.converged) throw AnalysisError("centrifugal start state: " + r.failure);
     return r.displacement;
+}
+
+std::optional<HoverStart> hoverAeroelasticStart(const RunContext& ctx, RotorCase& rc, double pitch, double initial_ct) {
+    if (!rc.airloads) return std::nullopt;
+    const FlightCondition& f = rc.airloads->flight();
+    RotorSimulation& sim = *rc.simulation;
+    const double norm = f.density * M_PI * f.radius * f.radius * std::pow(f.omega * f.radius, 2);
+    HoverStart h{rotorStartState(ctx, rc, pitch), initial_ct, 0};
+    const Eigen::VectorXd v = Eigen::VectorXd::Zero(h.state.size());
+    constexpr int kMaxIterations = 40;
+    constexpr double kTolerance = 1e-7;  // relative change of the state
+    for (h.iterations = 1; h.iterations <= kMaxIterations; ++h.iterations) {
+        sim.start(h.state, h.thrust_coefficient);  // sets the inflow of this C_T
+        Eigen::VectorXd force = Eigen::VectorXd::Zero(h.state.size());
+        std::vector<StationLoad> stations;
+        rc.airloads->nodalForces(0.0, h.state, v, sim.inflow(), force, &stations);
+        const double ct = f.blades * rc.airloads->resultant(0.0, stations).thrust / norm;
+        // The airloads grow over the first passes: a warm-started static solve applies its loads at once.
+        constexpr int kRamp = 5;
+        if (h.iterations < kRamp) force *= static_cast<double>(h.iterations) / kRamp;
+        const StaticResult r = centrifugalState(ctx, rc.model, *rc.system, rc.frame, pitch, &h.state, &force);
+        if (!r.converged) {
+            ctx.progress(fmt::format("  hover start pass {}: static solve failed: {}", h.iterations, r.failure));
+            return std::nullopt;
+        }
+        const double change = (r.displacement - h.state).norm() / std::max(r.displacement.norm(), 1e-30);
+        const double ct_change = std::abs(ct - h.thrust_coefficient);
+        // Under-relaxed: the airloads stiffen or soften the pitch (their moment about the elastic axis) and the
+        // inflow lowers the lift; 0.7 keeps a soft root (a pitch link) from overshooting.
+        constexpr double w = 0.7;
+        if (std::getenv("ROTOR3D_TRACE_HOVER_START"))
+            std::fprintf(stderr, "hover start pass %d: state change %.3e, C_T %.6f -> %.6f\n", h.iterations, change, h.thrust_coefficient, ct);
+        h.state += w * (r.displacement - h.state);
+        h.thrust_coefficient += w * (ct - h.thrust_coefficient);
+        if (change < kTolerance && ct_change < kTolerance * std::max(std::abs(ct), 1e-3)) return h;
+    }
+    return std::nullopt;
 }
 
 namespace {

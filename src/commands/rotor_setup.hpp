@@ -3,6 +3,7 @@
 // airloads from [aero] and [flight], the rotor simulation, and the azimuth-history outputs.
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "rotor3d/io/airfoil_model.hpp"
@@ -32,6 +33,17 @@ struct JointPulse {
 RotorCase makeRotorCase(const RunContext& ctx, bool aero, const JointPulse& pulse = {});
 // Static centrifugal solution with the pitch joint at `pitch` (rad): the start of the time marching.
 Eigen::VectorXd rotorStartState(const RunContext& ctx, const RotorCase& rc, double pitch);
+
+// Hover (and axial flight): the steady rotating-frame state with the airloads, v = 0 — the fixed point of
+// u -> airloads(u, inflow(C_T)) -> static solve with them as dead loads (warm-started), under-relaxed.
+// A march started there is steady from its first step (no start transient to settle). nullopt: the static
+// solve failed or the iteration did not converge in 40 passes (the caller falls back to the centrifugal start).
+struct HoverStart {
+    Eigen::VectorXd state;
+    double thrust_coefficient = 0.0;
+    int iterations = 0;
+};
+std::optional<HoverStart> hoverAeroelasticStart(const RunContext& ctx, RotorCase& rc, double pitch, double initial_ct);
 
 // Rough C_T at a collective (rad) to start the inflow: blade-element/momentum at the 3/4-radius pitch.
 double rotorThrustGuess(const CaseFile& c, double solidity, double collective);

@@ -151,6 +151,7 @@ int runStability(RunContext& ctx) {
     s["modes"] = list;
     s["structural_modes"] = structural;
     s["revolutions"] = revs;
+    s["hover_start"] = {{"kind", marched.static_start_passes > 0 ? "static" : "centrifugal"}, {"passes", marched.static_start_passes}};
     s["ct_over_sigma"] = last.thrust / rc.thrust_normalization / rc.solidity;
     s["thrust_n"] = last.thrust;
     writeTextAtomically(ctx.options.out_dir / "report.md", md);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fmt/core.h>
 
 #include "rotor3d/core/error.hpp"
 
@@ -28,9 +29,21 @@ MarchedResponse marchToPeriodicResponse(RunContext& ctx, RotorCase& rc, const Ro
             slot.v = state.v;
         });
     sim.setControls(controls);
-    sim.start(rotorStartState(ctx, rc, controls.collective + controls.cosine), rotorThrustGuess(c, rc.solidity, controls.collective));
+    const double pitch = controls.collective + controls.cosine, ct_guess = rotorThrustGuess(c, rc.solidity, controls.collective);
+    // Hover: start at the static aeroelastic equilibrium (the march then has no start transient to settle).
+    const bool steady = c.stability.hover_start == "static" && rc.airloads && rc.airloads->flight().advanceRatio() == 0.0 &&
+                        controls.cosine == 0.0 && controls.sine == 0.0;
+    const std::optional<HoverStart> hover = steady ? hoverAeroelasticStart(ctx, rc, pitch, ct_guess) : std::nullopt;
+    if (hover) {
+        ctx.progress(fmt::format("stability: static aeroelastic hover start in {} passes (C_T {:.5f})", hover->iterations, hover->thrust_coefficient));
+        sim.start(hover->state, hover->thrust_coefficient);
+    } else {
+        if (steady) ctx.progress("stability: the static aeroelastic hover start did not converge; starting from the centrifugal state");
+        sim.start(rotorStartState(ctx, rc, pitch), ct_guess);
+    }
     ctx.progress(message);
     MarchedResponse out;
+    out.static_start_passes = hover ? hover->iterations : 0;
     out.last = sim.runToPeriodic(2, std::max(2, static_cast<int>(std::ceil(c.transient.revolutions))), &out.revolutions);
     if (record_azimuths) {
         sim.setStepObserver(nullptr);

@@ -16,6 +16,7 @@ struct MarchedResponse {
     RevolutionSummary last;              // the last marched revolution
     int revolutions = 0;                 // revolutions marched
     std::vector<AzimuthState> azimuths;  // with record_azimuths: the last revolution's states, by azimuth
+    int static_start_passes = 0;         // hover: passes of the static aeroelastic start (0: centrifugal start)
 };
 
 // Sets the controls, starts from the static state, prints `message` and marches to the periodic response

@@ -120,3 +120,43 @@ TEST(AeroelasticStability, ForwardFlightFlapFloquetMatchesRigidFlapEquation) {
     EXPECT_NEAR(flap["fixed_frame"]["progressing_hz"].get<double>(), f + 10.0, 1e-9);
     std::filesystem::remove(case_path);
 }
+
+// The hover march starts at the static aeroelastic equilibrium ([stability] hover_start = "static", the default):
+// it must give the modes of the march that settles the start transient from the centrifugal state, in the minimum
+// two revolutions. Seed 000's one-path rotor at theta_75 = 4 deg (pitched at the hub, twisted, 4 deg precone). The
+// reference march runs to a 1e-9 periodic change (30 revolutions); with the file's 6 revolutions the settled thrust
+// is still 5e-4 off and lag1 3e-6 (the inflow follows the thrust of the previous revolution). Tolerances: the static
+// start converges to 1e-7 (state) and the reference to 1e-9 per revolution; measured 1e-7 on thrust, 5e-8 on lag1.
+TEST(AeroelasticStability, HoverStaticStartGivesTheSettledMarchModes) {
+    const std::string example = std::string(ROTOR3D_SOURCE_DIR) + "/examples/bearingless_itr/stability_hover.toml";
+    std::stringstream buffer;
+    buffer << std::ifstream(example).rdbuf();
+    std::string text = buffer.str();
+    const std::string from = "revolutions = 6\n";
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(), "revolutions = 30\nperiodic_tolerance = 1e-9\n");
+    const std::string static_case = "stability_hover_static.toml", centrifugal_case = "stability_hover_centrifugal.toml";
+    std::ofstream(static_case) << text;
+    std::ofstream(centrifugal_case) << text << "\n[stability]\nhover_start = \"centrifugal\"\n";
+    const auto fixed = rotor3d::testing::runCommand("stability", static_case, "out_test_static_start");
+    const auto marched = rotor3d::testing::runCommand("stability", centrifugal_case, "out_test_centrifugal_start");
+    EXPECT_EQ(fixed["hover_start"]["kind"].get<std::string>(), "static");
+    EXPECT_GT(fixed["hover_start"]["passes"].get<int>(), 1);
+    EXPECT_EQ(fixed["revolutions"].get<int>(), 2);
+    EXPECT_EQ(marched["hover_start"]["kind"].get<std::string>(), "centrifugal");
+    EXPECT_GT(marched["revolutions"].get<int>(), 6);
+    ASSERT_EQ(fixed["modes"].size(), marched["modes"].size());
+    for (std::size_t k = 0; k < fixed["modes"].size(); ++k) {
+        const auto &a = fixed["modes"][k], &b = marched["modes"][k];
+        EXPECT_EQ(a["label"], b["label"]);
+        std::printf("%-6s static start %.7f Hz %.7f | settled march %.7f Hz %.7f\n", a["label"].get<std::string>().c_str(),
+                    a["frequency_hz"].get<double>(), a["damping_ratio"].get<double>(), b["frequency_hz"].get<double>(),
+                    b["damping_ratio"].get<double>());
+        EXPECT_NEAR(a["frequency_hz"].get<double>() / b["frequency_hz"].get<double>(), 1.0, 1e-6);
+        EXPECT_NEAR(a["damping_ratio"].get<double>(), b["damping_ratio"].get<double>(), 1e-6);
+    }
+    std::printf("thrust: static start %.7f N, settled march %.7f N (%d revolutions)\n", fixed["thrust_n"].get<double>(),
+                marched["thrust_n"].get<double>(), marched["revolutions"].get<int>());
+    EXPECT_NEAR(fixed["thrust_n"].get<double>() / marched["thrust_n"].get<double>(), 1.0, 1e-6);
+}

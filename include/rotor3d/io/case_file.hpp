@@ -171,6 +171,9 @@ struct StabilitySection {
     bool shaft_fixed_reference = false;  // with [body] gimbal: also the modes without the body
     double floquet_tolerance = 1e-6;     // relative exponent change at the step halving
     std::string floquet_integrator = "magnus4";  // magnus4 | rk4 (transition-matrix integrator)
+    // Hover march start: "static" = the static aeroelastic equilibrium (falls back to "centrifugal" when it fails),
+    // "centrifugal" = the centrifugal state without airloads (the march then settles the airloads' start transient).
+    std::string hover_start = "static";
     // Dissimilar blades (one value per blade, empty = identical): frequency factor and added structural damping
     // ratio of the rotating modes named in mistuned_modes (empty = all modes).
     std::vector<double> blade_frequency_scale, blade_damping_ratio;
