@@ -34,7 +34,7 @@ ModalMatrices structuralModalMatrices(const StructuralSystem& system, const Rota
 
 ModalMatrices aerodynamicModalMatrices(const StructuralSystem& system, const RotatingFrame& frame, const BladeAirloads& airloads,
                                        const InducedInflow& inflow, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
-                                       const ModalResult& basis, double psi) {
+                                       const ModalResult& basis, double psi, const std::vector<Eigen::VectorXd>* shape_rate) {
     const int m = static_cast<int>(basis.shape.size());
     const Index nd = system.dofs().node_dofs;
     ModalMatrices a{Eigen::MatrixXd::Zero(m, m), Eigen::MatrixXd::Zero(m, m)};
@@ -53,7 +53,9 @@ ModalMatrices aerodynamicModalMatrices(const StructuralSystem& system, const Rot
         const double peak = phi.head(nd).cwiseAbs().maxCoeff();
         const double eps = 1e-4 * airloads.flight().radius / std::max(peak, 1e-300);
         const double eps_v = eps * frame.omega;
-        const Eigen::VectorXd dQdq = (generalized(u0 + eps * phi, v0) - generalized(u0 - eps * phi, v0)) / (2 * eps);
+        // A moving basis: the displacement q phi moves with the velocity q phi'.
+        const Eigen::VectorXd dv = shape_rate ? Eigen::VectorXd(eps * (*shape_rate)[j]) : Eigen::VectorXd::Zero(v0.size());
+        const Eigen::VectorXd dQdq = (generalized(u0 + eps * phi, v0 + dv) - generalized(u0 - eps * phi, v0 - dv)) / (2 * eps);
         const Eigen::VectorXd dQdv = (generalized(u0, v0 + eps_v * phi) - generalized(u0, v0 - eps_v * phi)) / (2 * eps_v);
         a.stiffness.col(j) = -dQdq;
         a.damping.col(j) = -dQdv;
@@ -108,21 +110,24 @@ FloquetAeroelasticResult forwardFlightAeroelasticModes(const StructuralSystem& s
     }
     FloquetAeroelasticResult result;
     const auto t0 = clock::now();
-    // Structural matrices about the psi = 0 reference of the basis (the rotating modes' own state);
-    // the aerodynamic ones about each azimuth's periodic state. The azimuths are independent: threads.
-    int reference = 0;  // the state nearest azimuth 0, about which the basis was computed
+    // The structure and the aerodynamics about each azimuth's periodic state, the basis transported to it from the
+    // state it was computed about (the one nearest azimuth 0).
+    int reference = 0;
     for (int j = 1; j < M; ++j)
         if (std::abs(std::remainder(states[j].azimuth, 2.0 * M_PI)) < std::abs(std::remainder(states[reference].azimuth, 2.0 * M_PI)))
             reference = j;
-    const ModalMatrices s = structuralModalMatrices(system, frame, states[reference].u, basis);
+    const std::vector<StructuralSample> structure = periodicStructuralSamples(system, frame, basis, states[reference].u, states);
     std::vector<Eigen::MatrixXd> samples(M);
 #pragma omp parallel for schedule(dynamic, 1)
     for (int j = 0; j < M; ++j) {
-        const ModalMatrices a = aerodynamicModalMatrices(system, frame, airloads, inflow, states[j].u, states[j].v, basis, states[j].azimuth);
+        const StructuralSample& s = structure[j];
+        const ModalMatrices a = aerodynamicModalMatrices(system, frame, airloads, inflow, states[j].u, states[j].v, s.basis,
+                                                         states[j].azimuth, &s.shape_rate);
+        const Eigen::LDLT<Eigen::MatrixXd> mass(s.mass);
         Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
         A.topRightCorner(m, m).setIdentity();
-        A.bottomLeftCorner(m, m) = -(s.stiffness + a.stiffness);
-        A.bottomRightCorner(m, m) = -(s.damping + a.damping);
+        A.bottomLeftCorner(m, m) = -mass.solve(s.stiffness + a.stiffness);
+        A.bottomRightCorner(m, m) = -mass.solve(s.damping + a.damping);
         samples[j] = std::move(A);
     }
     const auto t1 = clock::now();

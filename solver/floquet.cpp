@@ -496,6 +496,7 @@ std::vector<int> bladeShiftPermutation(int blades, int block) {
 PeriodicMatrixInterpolant::PeriodicMatrixInterpolant(const std::vector<Eigen::MatrixXd>& samples, double period) : period_(period) {
     const int M = static_cast<int>(samples.size());
     if (M < 1) throw InputError("periodic interpolation: at least one sample is required");
+    samples_ = M;
     rows_ = static_cast<int>(samples.front().rows());
     cols_ = static_cast<int>(samples.front().cols());
     const int K = M / 2;
@@ -518,6 +519,16 @@ void PeriodicMatrixInterpolant::evaluate(double t, Eigen::MatrixXd& A) const {
     for (std::size_t k = 1; k < cosine_.size(); ++k) {
         A += std::cos(k * phase) * cosine_[k];
         A += std::sin(k * phase) * sine_[k];
+    }
+}
+
+void PeriodicMatrixInterpolant::derivative(double t, Eigen::MatrixXd& dA) const {
+    const double w = 2.0 * M_PI / period_, phase = w * t;
+    dA.setZero(rows_, cols_);
+    for (std::size_t k = 1; k < cosine_.size(); ++k) {
+        if (2 * static_cast<int>(k) == samples_) continue;  // the Nyquist term: no defined derivative
+        dA -= (k * w * std::sin(k * phase)) * cosine_[k];
+        dA += (k * w * std::cos(k * phase)) * sine_[k];
     }
 }
 

@@ -60,10 +60,39 @@ PeriodicMatrixInterpolant makeInterpolant(const RotorSystemInput& in) {
     return PeriodicMatrixInterpolant(in.aero, 2.0 * M_PI / in.omega);
 }
 
+// The packed structural samples [M C K A B F; J] ((m + 3) x (3 m + 6)); none: a placeholder.
+PeriodicMatrixInterpolant makeStructureInterpolant(const RotorSystemInput& in) {
+    const double period = 2.0 * M_PI / in.omega;
+    if (in.structure.empty()) return PeriodicMatrixInterpolant({Eigen::MatrixXd::Zero(1, 1)}, period);
+    const Eigen::Index m = in.blade_stiffness.rows();
+    if (in.structure.size() != in.aero.size())
+        throw InputError("rotor system: one structural sample per aerodynamic sample is required");
+    const bool body = in.body.enabled;
+    if (body && in.inertia_samples.size() != in.structure.size())
+        throw InputError("rotor system: one blade-body inertia per structural sample is required");
+    std::vector<Eigen::MatrixXd> packed;
+    for (std::size_t j = 0; j < in.structure.size(); ++j) {
+        if (in.structure[j].rows() != m || in.structure[j].cols() != 3 * m)
+            throw InputError("rotor system: a structural sample must be m x 3m ([M C K])");
+        Eigen::MatrixXd P = Eigen::MatrixXd::Zero(m + 3, 3 * m + 6);
+        P.topLeftCorner(m, 3 * m) = in.structure[j];
+        const BladeBodyInertia& I = body ? in.inertia_samples[j] : in.inertia;
+        if (body) {
+            P.block(0, 3 * m, m, 2) = I.A;
+            P.block(0, 3 * m + 2, m, 2) = I.B;
+            if (I.F.size()) P.block(0, 3 * m + 4, m, 2) = I.F;
+            P.block(m, 0, 3, 3) = I.J;
+        }
+        packed.push_back(std::move(P));
+    }
+    return PeriodicMatrixInterpolant(packed, period);
+}
+
 }  // namespace
 
 BladeBodyInertia bladeBodyInertia(const StructuralSystem& system, const RotatingFrame& frame, const Eigen::VectorXd& u0,
-                                  const ModalResult& basis, double h) {
+                                  const ModalResult& basis, double h, const std::vector<Eigen::VectorXd>* shape_rate,
+                                  const Eigen::VectorXd* velocity) {
     const Eigen::Matrix3d Q = rotatingHubAxes(frame);
     const int m = static_cast<int>(basis.shape.size());
     const auto nodes = static_cast<Eigen::Index>(system.mesh().nodeCount());
@@ -89,6 +118,18 @@ BladeBodyInertia bladeBodyInertia(const StructuralSystem& system, const Rotating
         b.B(i, 0) = G(2, 0) + G(0, 2);
         b.B(i, 1) = G(2, 1) + G(1, 2);
     }
+    if (shape_rate && velocity) {
+        // F_ik = Phi_i'^T M (e_k x rho0) - Phi_i^T M (e_k x x0').
+        b.F.setZero(m, 2);
+        const Eigen::MatrixXd MV = M * (asNodeMatrix(velocity->head(3 * nodes), nodes) * Q);
+        for (int i = 0; i < m; ++i) {
+            const Eigen::MatrixXd Phi = asNodeMatrix(basis.shape[i].head(3 * nodes), nodes) * Q;
+            const Eigen::MatrixXd Rate = asNodeMatrix((*shape_rate)[i].head(3 * nodes), nodes) * Q;
+            const Eigen::Matrix3d Gr = Rate.transpose() * MP, Gv = Phi.transpose() * MV;
+            b.F(i, 0) = (-Gr(1, 2) + Gr(2, 1)) - (-Gv(1, 2) + Gv(2, 1));
+            b.F(i, 1) = (Gr(0, 2) - Gr(2, 0)) - (Gv(0, 2) - Gv(2, 0));
+        }
+    }
     return b;
 }
 
@@ -102,7 +143,7 @@ void gimbalAxisFromFrequency(GimbalBody& body, int axis, double frequency_hz, do
 
 Eigen::MatrixXd bladeAeroDerivatives(const StructuralSystem& system, const RotatingFrame& frame, const BladeAirloads& airloads,
                                      const InducedInflow& inflow, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
-                                     const ModalResult& basis, double psi, double h, bool tilt) {
+                                     const ModalResult& basis, double psi, double h, bool tilt, const std::vector<Eigen::VectorXd>* shape_rate) {
     const int m = static_cast<int>(basis.shape.size());
     const Index nd = system.dofs().node_dofs;
     const auto nodes = static_cast<Eigen::Index>(system.mesh().nodeCount());
@@ -133,7 +174,8 @@ Eigen::MatrixXd bladeAeroDerivatives(const StructuralSystem& system, const Rotat
     for (int j = 0; j < m; ++j) {
         const Eigen::VectorXd& phi = basis.shape[j];
         const double eps = scale / std::max(phi.head(nd).cwiseAbs().maxCoeff(), 1e-300), eps_v = eps * frame.omega;
-        Y.col(j) = (outputs(airloads, u0 + eps * phi, v0, inflow) - outputs(airloads, u0 - eps * phi, v0, inflow)) / (2 * eps);
+        const Eigen::VectorXd dv = shape_rate ? Eigen::VectorXd(eps * (*shape_rate)[j]) : Eigen::VectorXd::Zero(v0.size());
+        Y.col(j) = (outputs(airloads, u0 + eps * phi, v0 + dv, inflow) - outputs(airloads, u0 - eps * phi, v0 - dv, inflow)) / (2 * eps);
         Y.col(m + j) = (outputs(airloads, u0, v0 + eps_v * phi, inflow) - outputs(airloads, u0, v0 - eps_v * phi, inflow)) / (2 * eps_v);
     }
     // Hub angular velocity w (blade x, y): the rigid velocity field w x rho0 on every node.
@@ -168,7 +210,8 @@ Eigen::MatrixXd bladeAeroDerivatives(const StructuralSystem& system, const Rotat
     return Y;
 }
 
-RotorSystem::RotorSystem(RotorSystemInput in) : input_(std::move(in)), aero_(makeInterpolant(input_)) {
+RotorSystem::RotorSystem(RotorSystemInput in)
+    : input_(std::move(in)), aero_(makeInterpolant(input_)), structure_(makeStructureInterpolant(input_)) {
     const RotorSystemInput& i = input_;
     if (i.blades < 1) throw InputError("rotor system: at least one blade");
     if (!(i.omega > 0.0)) throw InputError("rotor system: the rotor speed must be positive");
@@ -188,6 +231,7 @@ RotorSystem::RotorSystem(RotorSystemInput in) : input_(std::move(in)), aero_(mak
     inflow_ = i.dynamic_inflow ? 3 : 0;
     second_order_ = i.blades * m_ + body_;
     has_aero_ = !i.aero.empty();
+    has_structure_ = !i.structure.empty();
     if (has_aero_ && (i.aero.front().rows() != m_ + 5 || i.aero.front().cols() != 2 * m_ + 6))
         throw InputError("rotor system: the aerodynamic samples must be (m + 5) x (2 m + 6)");
     if (i.dynamic_inflow && !has_aero_) throw InputError("rotor system: dynamic inflow needs the aerodynamic derivatives");
@@ -214,14 +258,24 @@ void RotorSystem::evaluate(double t, Eigen::MatrixXd& Aout) const {
     Eigen::MatrixXd F = Eigen::MatrixXd::Zero(n2, inflow_);   // coefficient of lambda on the left-hand side
     Eigen::MatrixXd E = Eigen::MatrixXd::Zero(inflow_, 2 * n2 + inflow_);  // lambda' rows
     if (body_) M.block(nb, nb, 2, 2).setZero();  // the body inertia is added below
-    Eigen::MatrixXd Y;
+    Eigen::MatrixXd Y, S, Sd;
+    double polar = 0.0;  // sum over the blades of J_zz: Omega polar alpha_x' alpha_y (see below)
     const Eigen::Matrix3d Minv = in.inflow_mass.inverse();
     const bool tilt = has_aero_ && body_;
     for (int b = 0; b < N; ++b) {
         const double psi = Omega * t + 2.0 * M_PI * b / N;
         const int r = b * m;
-        D.block(r, r, m, m) += in.blade_damping;
-        K.block(r, r, m, m) += in.blade_stiffness;
+        if (has_structure_) {
+            // The blade about its own azimuth's periodic state (moving basis): [M C K A B F; J] and its rate.
+            structure_.evaluate((psi - in.first_azimuth) / Omega, S);
+            if (body_) structure_.derivative((psi - in.first_azimuth) / Omega, Sd);
+            M.block(r, r, m, m) = S.block(0, 0, m, m);
+            D.block(r, r, m, m) += S.block(0, m, m, m);
+            K.block(r, r, m, m) += S.block(0, 2 * m, m, m);
+        } else {
+            D.block(r, r, m, m) += in.blade_damping;
+            K.block(r, r, m, m) += in.blade_stiffness;
+        }
         if (!in.damping_change.empty()) D.block(r, r, m, m) += in.damping_change[b];
         if (!in.stiffness_change.empty()) K.block(r, r, m, m) += in.stiffness_change[b];
         const Eigen::Matrix2d R = bladeFromFixed(psi), dR = Omega * bladeFromFixedDerivative(psi);
@@ -254,7 +308,7 @@ void RotorSystem::evaluate(double t, Eigen::MatrixXd& Aout) const {
                 }
             }
         }
-        if (body_) {
+        if (body_ && !has_structure_) {
             const BladeBodyInertia& I = in.inertia;
             const Eigen::MatrixXd AR = I.A * R, BR = I.B * R;
             M.block(r, nb, m, 2) += AR;
@@ -265,11 +319,27 @@ void RotorSystem::evaluate(double t, Eigen::MatrixXd& Aout) const {
             const Eigen::Matrix2d J = I.J.topLeftCorner<2, 2>();
             M.block(nb, nb, 2, 2) += R.transpose() * J * R;
             D.block(nb, nb, 2, 2) += dR.transpose() * J * R + R.transpose() * J * dR;
+            polar += I.J(2, 2);
+        } else if (body_) {
+            // Time-varying A, B, J and the moving-state coupling F (T_qa = q'^T A w + q^T F w - Omega q^T B w + 1/2 w^T J w,
+            // w = R alpha'): Lagrange's equations with the rates A', B', F', J' of the interpolated samples.
+            const Eigen::MatrixXd A = S.block(0, 3 * m, m, 2), B = S.block(0, 3 * m + 2, m, 2), Fq = S.block(0, 3 * m + 4, m, 2);
+            const Eigen::MatrixXd Ad = Sd.block(0, 3 * m, m, 2), Bd = Sd.block(0, 3 * m + 2, m, 2), Fd = Sd.block(0, 3 * m + 4, m, 2);
+            const Eigen::Matrix2d J = S.block(m, 0, 2, 2), Jd = Sd.block(m, 0, 2, 2);
+            const Eigen::MatrixXd RT = R.transpose(), dRT = dR.transpose();
+            M.block(r, nb, m, 2) += A * R;
+            M.block(nb, r, 2, m) += RT * A.transpose();
+            D.block(r, nb, m, 2) += A * dR + (Ad - Fq + Omega * B) * R;
+            D.block(nb, r, 2, m) += dRT * A.transpose() + RT * (Ad + Fq - Omega * B).transpose();
+            K.block(nb, r, 2, m) += dRT * (Fq - Omega * B).transpose() + RT * (Fd - Omega * Bd).transpose();
+            M.block(nb, nb, 2, 2) += RT * J * R;
+            D.block(nb, nb, 2, 2) += dRT * J * R + RT * J * dR + RT * Jd * R;
+            polar += S(m + 2, 2);
         }
     }
     if (body_) {
         const GimbalBody& g = in.body;
-        double polar = N * in.inertia.J(2, 2);  // Omega J_zz: roll equation + H alpha_y', pitch - H alpha_x'
+        // Omega J_zz (summed over the blades): roll equation + H alpha_y', pitch - H alpha_x'
         M.block(nb, nb, 2, 2) += g.inertia.asDiagonal();
         K.block(nb, nb, 2, 2) += g.stiffness.asDiagonal();
         D.block(nb, nb, 2, 2) += g.damping.asDiagonal();

@@ -120,13 +120,23 @@ int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
     in.blade_damping = s.damping;
     const InducedInflow& steady_inflow = sim.inflow();
     if (forward) {
+        // Structure, aerodynamics and blade-body inertia about each azimuth's state, in the basis transported there.
         const std::vector<AzimuthState> states = std::move(marched.azimuths);
-        in.aero.resize(states.size());
+        const std::vector<StructuralSample> structure = periodicStructuralSamples(*rc.system, rc.frame, basis, u_ref, states);
+        const int n_states = static_cast<int>(states.size());
+        in.aero.resize(n_states);
+        in.structure.resize(n_states);
+        if (body) in.inertia_samples.resize(n_states);
         in.first_azimuth = states.front().azimuth;
 #pragma omp parallel for schedule(dynamic, 1)
-        for (int j = 0; j < static_cast<int>(states.size()); ++j)
-            in.aero[j] = bladeAeroDerivatives(*rc.system, rc.frame, *rc.airloads, steady_inflow, states[j].u, states[j].v, basis,
-                                              states[j].azimuth, h, body);
+        for (int j = 0; j < n_states; ++j) {
+            const StructuralSample& ss = structure[j];
+            in.aero[j] = bladeAeroDerivatives(*rc.system, rc.frame, *rc.airloads, steady_inflow, states[j].u, states[j].v, ss.basis,
+                                              states[j].azimuth, h, body, &ss.shape_rate);
+            in.structure[j].resize(ss.mass.rows(), 3 * ss.mass.cols());
+            in.structure[j] << ss.mass, ss.damping, ss.stiffness;
+            if (body) in.inertia_samples[j] = bladeBodyInertia(*rc.system, rc.frame, states[j].u, ss.basis, h, &ss.shape_rate, &states[j].v);
+        }
     } else {
         // Hover: the blade-frame derivatives are constant, but the hub-frame loads and the cyclic inflow
         // states enter with cos psi, sin psi (products up to the 2nd harmonic): 12 azimuths resolve them exactly.

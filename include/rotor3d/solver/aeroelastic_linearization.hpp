@@ -12,6 +12,7 @@
 #include "rotor3d/solver/blade_airloads.hpp"
 #include "rotor3d/solver/floquet.hpp"
 #include "rotor3d/solver/modal_analysis.hpp"
+#include "rotor3d/solver/periodic_structure.hpp"
 
 namespace rotor3d {
 
@@ -37,20 +38,17 @@ struct ModalMatrices {
 ModalMatrices structuralModalMatrices(const StructuralSystem& system, const RotatingFrame& frame, const Eigen::VectorXd& reference,
                                       const ModalResult& basis);
 // Quasi-steady aerodynamic part -dQ/dq, -dQ/dq' at azimuth psi about the state (u, v), central differences
-// of the blade-element airloads along each basis mode (inflow frozen).
+// of the blade-element airloads along each basis mode (inflow frozen). `shape_rate` (moving basis, one full
+// vector per mode): a displacement q phi comes with the velocity q phi', part of the stiffness column.
 ModalMatrices aerodynamicModalMatrices(const StructuralSystem& system, const RotatingFrame& frame, const BladeAirloads& airloads,
                                        const InducedInflow& inflow, const Eigen::VectorXd& u, const Eigen::VectorXd& v,
-                                       const ModalResult& basis, double psi);
+                                       const ModalResult& basis, double psi, const std::vector<Eigen::VectorXd>* shape_rate = nullptr);
 
-// Forward flight: the blade's periodic system x' = A(t) x, x = (q, q'), A = [0 I; -(K_s + K_a(psi)) -(C_s + C_a(psi))],
-// sampled at the azimuths of the marched periodic response (each about its own state u(psi), v(psi): the
-// aerodynamic coefficients depend on the local flow of the response, e.g. the lag damping on the drag),
-// trigonometrically interpolated in between, and its Floquet analysis.
-struct AzimuthState {
-    double azimuth = 0.0;  // rad
-    Eigen::VectorXd u, v;  // full-length state of the marched periodic response
-};
-
+// Forward flight: the blade's periodic system x' = A(t) x, x = (q, q'),
+// A = [0 I; -M_s^-1 (K_s + K_a) -M_s^-1 (C_s + C_a)], sampled at the azimuths of the marched periodic response,
+// each about its own state u(psi), v(psi): the structure in the basis transported to that state
+// (periodicStructuralSamples), the aerodynamics about the local flow of the response (e.g. the lag damping on
+// the drag), trigonometrically interpolated in between, and its Floquet analysis.
 struct FloquetAeroelasticMode {
     double frequency_hz = 0.0;        // rotating frame, identified (dominant harmonic of the eigenvector)
     double damping_ratio = 0.0;       // rotating frame, -Re eta / |eta|

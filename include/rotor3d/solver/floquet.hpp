@@ -93,11 +93,12 @@ class PeriodicMatrixInterpolant {
 public:
     PeriodicMatrixInterpolant(const std::vector<Eigen::MatrixXd>& samples, double period);
     void evaluate(double t, Eigen::MatrixXd& A) const;
+    void derivative(double t, Eigen::MatrixXd& dA) const;  // d A / dt of the same trigonometric interpolant
     int rows() const { return rows_; }
 
 private:
     double period_;
-    int rows_ = 0, cols_ = 0;
+    int rows_ = 0, cols_ = 0, samples_ = 0;
     std::vector<Eigen::MatrixXd> cosine_, sine_;  // harmonic k = 0..K
 };
 

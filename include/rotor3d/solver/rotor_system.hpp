@@ -39,10 +39,16 @@ struct BladeBodyInertia {
     Eigen::MatrixXd B;  // m x 2
     Eigen::Matrix3d J = Eigen::Matrix3d::Zero();  // inertia tensor about the pivot, blade coordinates
     double mass = 0.0;
+    // About a moving state (forward flight, moving basis Phi(t), nodal velocity x0'): T_qa gains q^T F w with
+    // F_ik = Phi_i'^T M (e_k x rho0) + Phi_i^T M (x0' x e_k) (from dx' = Phi q' + Phi' q and x0' . (w x dx)).
+    // Zero (empty) about a steady state.
+    Eigen::MatrixXd F;  // m x 2
 };
-// `steady`: the state the basis was computed about.
-BladeBodyInertia bladeBodyInertia(const StructuralSystem& system, const RotatingFrame& frame, const Eigen::VectorXd& steady,
-                                  const ModalResult& basis, double pivot_height);
+// `state`: the state the (possibly transported) basis belongs to. With `shape_rate` and `velocity` (full vectors:
+// the basis' time derivative and the state's velocity) also F.
+BladeBodyInertia bladeBodyInertia(const StructuralSystem& system, const RotatingFrame& frame, const Eigen::VectorXd& state,
+                                  const ModalResult& basis, double pivot_height, const std::vector<Eigen::VectorXd>* shape_rate = nullptr,
+                                  const Eigen::VectorXd* velocity = nullptr);
 
 // Gimbal body, fixed frame: index 0 = roll (about the hub X axis, downstream), 1 = pitch (about Y, the
 // advancing side). Inertia of the body alone (the rotor's comes from the blades).
@@ -68,12 +74,20 @@ void gimbalAxisFromFrequency(GimbalBody& body, int axis, double frequency_hz, do
 // Pivot moments and w in the rotating hub axes (as BladeBodyInertia).
 Eigen::MatrixXd bladeAeroDerivatives(const StructuralSystem& system, const RotatingFrame& frame, const BladeAirloads& airloads,
                                      const InducedInflow& inflow, const Eigen::VectorXd& u, const Eigen::VectorXd& v,
-                                     const ModalResult& basis, double psi, double pivot_height, bool tilt);
+                                     const ModalResult& basis, double psi, double pivot_height, bool tilt,
+                                     const std::vector<Eigen::VectorXd>* shape_rate = nullptr);  // moving basis: q phi moves at q phi'
 
 struct RotorSystemInput {
     int blades = 1;
     double omega = 0.0;
     Eigen::MatrixXd blade_stiffness, blade_damping;  // m x m structural (Lambda, Coriolis + joint damping)
+    // Forward flight: the structure about each azimuth of the periodic state, at the azimuths of `aero`
+    // (periodicStructuralSamples; the blade's mass, damping, stiffness as [M C K], m x 3m) and the blade-body
+    // inertia about the same states (with F), interpolated in azimuth like the aerodynamic samples. Empty: the
+    // constant blade_stiffness, blade_damping, identity mass and `inertia`. blade_stiffness / blade_damping and
+    // `inertia` stay the reference (mistuning, rotor tilt inertia, body scaling).
+    std::vector<Eigen::MatrixXd> structure;
+    std::vector<BladeBodyInertia> inertia_samples;
     // Dissimilar (mistuned) blades: per blade, additions to blade_stiffness and blade_damping (m x m each);
     // empty = identical blades. Dissimilar blades break the blade symmetry: Floquet integrates a whole
     // revolution and hover has no constant-coefficient multiblade form.
@@ -118,8 +132,8 @@ private:
     RotorSystemInput input_;
     int m_ = 0, body_ = 0, inflow_ = 0, second_order_ = 0;
     Eigen::Vector2d scale_ = Eigen::Vector2d::Ones();
-    PeriodicMatrixInterpolant aero_;
-    bool has_aero_ = false;
+    PeriodicMatrixInterpolant aero_, structure_;  // structure_: [M C K A B F; J], (m + 3) x (3 m + 6)
+    bool has_aero_ = false, has_structure_ = false;
     bool dissimilar_ = false;
 };
 
