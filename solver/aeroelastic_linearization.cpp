@@ -97,7 +97,7 @@ FloquetAeroelasticResult forwardFlightAeroelasticModes(const StructuralSystem& s
                                                        const BladeAirloads& airloads, const InducedInflow& inflow,
                                                        const std::vector<AzimuthState>& states, const ModalResult& basis,
                                                        const std::vector<std::string>& labels, int rotor_blades,
-                                                       const FloquetOptions& options) {
+                                                       const FloquetOptions& options, const Eigen::VectorXd* basis_state) {
     using clock = std::chrono::steady_clock;
     const int m = static_cast<int>(basis.shape.size()), M = static_cast<int>(states.size());
     if (M < 3) throw AnalysisError("forward-flight stability: at least 3 azimuth states of the periodic response are needed");
@@ -116,7 +116,8 @@ FloquetAeroelasticResult forwardFlightAeroelasticModes(const StructuralSystem& s
     for (int j = 1; j < M; ++j)
         if (std::abs(std::remainder(states[j].azimuth, 2.0 * M_PI)) < std::abs(std::remainder(states[reference].azimuth, 2.0 * M_PI)))
             reference = j;
-    const std::vector<StructuralSample> structure = periodicStructuralSamples(system, frame, basis, states[reference].u, states);
+    const std::vector<StructuralSample> structure =
+        periodicStructuralSamples(system, frame, basis, basis_state ? *basis_state : states[reference].u, states);
     std::vector<Eigen::MatrixXd> samples(M);
 #pragma omp parallel for schedule(dynamic, 1)
     for (int j = 0; j < M; ++j) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "rotor3d/core/error.hpp"
+#include "rotor3d/solver/cholmod_solver.hpp"
 
 namespace rotor3d {
 namespace {
@@ -90,70 +91,119 @@ ModalResult transportBasis(const StructuralSystem& system, const ModalResult& ba
 std::vector<StructuralSample> periodicStructuralSamples(const StructuralSystem& system, const RotatingFrame& frame,
                                                         const ModalResult& basis, const Eigen::VectorXd& reference,
                                                         const std::vector<AzimuthState>& states) {
-    const int m = static_cast<int>(basis.shape.size());
+    const int m = static_cast<int>(basis.shape.size()), n_states = static_cast<int>(states.size());
+    if (n_states < 5) throw AnalysisError("periodic structure: at least 5 azimuth states are needed (the basis rates)");
+    if (!(frame.omega > 0.0)) throw AnalysisError("periodic structure: the rotor must turn");
     const DofMap& dofs = system.dofs();
+    for (const AzimuthState& st : states)
+        if (st.u.size() != dofs.fullSize()) throw AnalysisError("periodic structure: a state does not match the model");
     const Eigen::SparseMatrix<double> nodal_mass = system.nodalMassMatrix();
-    SymmetricMatrix K(system.pattern()), M(system.pattern()), C_joint(system.pattern());
+    SymmetricMatrix K(system.pattern()), M(system.pattern()), C_joint(system.pattern()), shifted(system.pattern());
     system.assembleJointDamping(C_joint);
     Eigen::VectorXd residual;
-    // Projections about one state: Phi^T M Phi, Phi^T K Phi, and (with the rates) the full moving-basis matrices.
-    struct Projected {
-        Eigen::MatrixXd mass, damping, stiffness;
+    std::vector<double> lambda(m);
+    for (int i = 0; i < m; ++i) lambda[i] = std::copysign(std::pow(2.0 * M_PI * basis.frequency_hz[i], 2), basis.frequency_hz[i]);
+
+    // The basis at a state: transported, then one inverse-iteration step with the state's tangent,
+    // phi <- (lambda_i - sigma) (K_T - sigma M)^-1 M phi (sigma below the basis' eigenvalues). A mode
+    // applied at a configuration that bent or twisted elastically since the reference strains the stiff
+    // directions (a flap displacement normal to the reference blade axis stretches a blade whose sections
+    // have rotated: E A times the slope change squared); the step takes those components out with the
+    // factor (lambda_i - sigma) / (lambda_stiff - sigma). At the reference it returns the mode (to the
+    // eigensolver's tolerance).
+    const double sigma = lambda.empty() ? 0.0 : std::min(lambda.front(), 0.0) - std::max(std::abs(lambda.front()), std::pow(0.1 * frame.omega, 2));
+    CholmodSolver solver;
+    solver.analyze(system.pattern());
+    // A basis about a state with what needs that state's tangent and mass: Phi^T K_T Phi, Phi^T M Phi, M Phi.
+    struct StateBasis {
+        ModalResult basis;
+        Eigen::MatrixXd stiffness, mass;
+        std::vector<Eigen::VectorXd> mass_times_shape;
     };
-    auto project = [&](const Eigen::VectorXd& u, const std::vector<Eigen::VectorXd>& phi, const std::vector<Eigen::VectorXd>& phi_full,
-                       const std::vector<Eigen::VectorXd>* rate, const std::vector<Eigen::VectorXd>* rate_full,
-                       const std::vector<Eigen::VectorXd>* accel) {
+    auto projectOnState = [&](ModalResult b, const Eigen::VectorXd& u, bool adapt) {
         system.assemble(u, false, frame, Eigen::VectorXd(), &K, residual);
         system.assembleMass(u, M);
-        Projected p{Eigen::MatrixXd::Zero(m, m), Eigen::MatrixXd::Zero(m, m), Eigen::MatrixXd::Zero(m, m)};
-        for (int j = 0; j < m; ++j) {
-            const Eigen::VectorXd Kx = K * phi[j], Mx = M * phi[j];
-            const Eigen::VectorXd Cx = gyroscopic(system, nodal_mass, frame, phi_full[j], u) + C_joint * phi[j];
-            Eigen::VectorXd Md, Cd, Mdd;
-            if (rate) {
-                Md = M * (*rate)[j];
-                Cd = gyroscopic(system, nodal_mass, frame, (*rate_full)[j], u) + C_joint * (*rate)[j];
-                Mdd = M * (*accel)[j];
+        if (adapt) {
+            for (std::size_t k = 0; k < shifted.values.size(); ++k) shifted.values[k] = K.values[k] - sigma * M.values[k];
+            if (!solver.factorize(shifted.values)) {
+                solver.useIndefinite(true);
+                solver.analyze(system.pattern());
+                if (!solver.factorize(shifted.values)) throw AnalysisError("periodic structure: the shifted tangent is singular at a state");
             }
             for (int i = 0; i < m; ++i) {
-                p.mass(i, j) = phi[i].dot(Mx);
-                p.stiffness(i, j) = phi[i].dot(Kx);
-                p.damping(i, j) = phi[i].dot(Cx);
+                b.reduced_shape[i] = (lambda[i] - sigma) * solver.solve(M * b.reduced_shape[i]);
+                b.shape[i] = system.expand(b.reduced_shape[i], u);
+            }
+        }
+        StateBasis out{std::move(b), Eigen::MatrixXd::Zero(m, m), Eigen::MatrixXd::Zero(m, m), std::vector<Eigen::VectorXd>(m)};
+        const std::vector<Eigen::VectorXd>& phi = out.basis.reduced_shape;
+        for (int j = 0; j < m; ++j) {
+            const Eigen::VectorXd Kx = K * phi[j];
+            out.mass_times_shape[j] = M * phi[j];
+            for (int i = 0; i < m; ++i) {
+                out.stiffness(i, j) = phi[i].dot(Kx);
+                out.mass(i, j) = phi[i].dot(out.mass_times_shape[j]);
+            }
+        }
+        return out;
+    };
+    // Phi^T C Phi (Coriolis, joint damping) and, with the rates, C_q = Phi^T C Phi + 2 Phi^T M Phi' and the
+    // rate part of K_q, Phi^T C Phi' + Phi^T M Phi''.
+    auto rateTerms = [&](const StateBasis& sb, const Eigen::VectorXd& u, const std::vector<Eigen::VectorXd>* rate,
+                         const std::vector<Eigen::VectorXd>* rate_full, const std::vector<Eigen::VectorXd>* accel, Eigen::MatrixXd& damping,
+                         Eigen::MatrixXd& stiffness) {
+        damping.setZero(m, m);
+        stiffness.setZero(m, m);
+        const std::vector<Eigen::VectorXd>& phi = sb.basis.reduced_shape;
+        for (int j = 0; j < m; ++j) {
+            const Eigen::VectorXd Cx = gyroscopic(system, nodal_mass, frame, sb.basis.shape[j], u) + C_joint * phi[j];
+            Eigen::VectorXd Cd;
+            if (rate) Cd = gyroscopic(system, nodal_mass, frame, (*rate_full)[j], u) + C_joint * (*rate)[j];
+            for (int i = 0; i < m; ++i) {
+                damping(i, j) = phi[i].dot(Cx);
                 if (rate) {
-                    p.damping(i, j) += 2.0 * phi[i].dot(Md);
-                    p.stiffness(i, j) += phi[i].dot(Cd) + phi[i].dot(Mdd);
+                    damping(i, j) += 2.0 * sb.mass_times_shape[i].dot((*rate)[j]);
+                    stiffness(i, j) = phi[i].dot(Cd) + sb.mass_times_shape[i].dot((*accel)[j]);
                 }
             }
         }
-        return p;
     };
-    const Projected ref = project(reference, basis.reduced_shape, basis.shape, nullptr, nullptr, nullptr);
+    const StateBasis ref = projectOnState(basis, reference, false);
     Eigen::MatrixXd Lambda = Eigen::MatrixXd::Zero(m, m);
-    for (int i = 0; i < m; ++i) Lambda(i, i) = std::pow(2.0 * M_PI * basis.frequency_hz[i], 2);
+    for (int i = 0; i < m; ++i) Lambda(i, i) = lambda[i];
 
-    // Time step of the rate differences: 1e-3 rad of rotor azimuth.
-    const double s = 1e-3 / std::max(frame.omega, 1e-12);
-    std::vector<StructuralSample> samples(states.size());
-    for (std::size_t k = 0; k < states.size(); ++k) {
-        const AzimuthState& st = states[k];
-        if (st.u.size() != dofs.fullSize()) throw AnalysisError("periodic structure: a state does not match the model");
-        const Eigen::VectorXd v = st.v.size() ? st.v : Eigen::VectorXd::Zero(st.u.size());
-        const Eigen::VectorXd a = st.a.size() ? st.a : Eigen::VectorXd::Zero(st.u.size());
-        StructuralSample& out = samples[k];
-        out.basis = transportBasis(system, basis, reference, st.u);
-        const ModalResult plus = transportBasis(system, basis, reference, st.u + s * v + 0.5 * s * s * a);
-        const ModalResult minus = transportBasis(system, basis, reference, st.u - s * v + 0.5 * s * s * a);
+    // Rates of the basis along the response: fourth-order central differences over the (equally spaced,
+    // periodic) azimuth samples, the bases of the 5 neighbouring samples kept in a ring.
+    const double dt = 2.0 * M_PI / (frame.omega * n_states);
+    auto wrap = [&](int j) { return ((j % n_states) + n_states) % n_states; };
+    auto basisAt = [&](int k) { return projectOnState(transportBasis(system, basis, reference, states[wrap(k)].u), states[wrap(k)].u, true); };
+    std::vector<StateBasis> ring(5);  // sample k (unwrapped, j - 2 .. j + 2) in slot k mod 5
+    auto slot = [&](int k) -> StateBasis& { return ring[((k % 5) + 5) % 5]; };
+    for (int k = -2; k <= 1; ++k) slot(k) = basisAt(k);
+    std::vector<StructuralSample> samples(n_states);
+    Eigen::MatrixXd damping, rate_stiffness;
+    for (int j = 0; j < n_states; ++j) {
+        slot(j + 2) = basisAt(j + 2);
+        const StateBasis& sb = slot(j);
+        const ModalResult& b0 = sb.basis;
+        const ModalResult &bm2 = slot(j - 2).basis, &bm1 = slot(j - 1).basis, &bp1 = slot(j + 1).basis, &bp2 = slot(j + 2).basis;
+        StructuralSample& out = samples[j];
+        out.basis = b0;
         std::vector<Eigen::VectorXd> rate(m), accel(m);
         out.shape_rate.resize(m);
-        for (int j = 0; j < m; ++j) {
-            rate[j] = (plus.reduced_shape[j] - minus.reduced_shape[j]) / (2.0 * s);
-            accel[j] = (plus.reduced_shape[j] - 2.0 * out.basis.reduced_shape[j] + minus.reduced_shape[j]) / (s * s);
-            out.shape_rate[j] = (plus.shape[j] - minus.shape[j]) / (2.0 * s);
+        for (int i = 0; i < m; ++i) {
+            auto d1 = [&](const std::vector<Eigen::VectorXd> ModalResult::*v) {
+                return Eigen::VectorXd(((bm2.*v)[i] - 8.0 * (bm1.*v)[i] + 8.0 * (bp1.*v)[i] - (bp2.*v)[i]) / (12.0 * dt));
+            };
+            rate[i] = d1(&ModalResult::reduced_shape);
+            out.shape_rate[i] = d1(&ModalResult::shape);
+            accel[i] = (-bm2.reduced_shape[i] + 16.0 * bm1.reduced_shape[i] - 30.0 * b0.reduced_shape[i] + 16.0 * bp1.reduced_shape[i] -
+                        bp2.reduced_shape[i]) / (12.0 * dt * dt);
         }
-        const Projected p = project(st.u, out.basis.reduced_shape, out.basis.shape, &rate, &out.shape_rate, &accel);
-        out.mass = Eigen::MatrixXd::Identity(m, m) + (p.mass - ref.mass);
-        out.stiffness = Lambda + (p.stiffness - ref.stiffness);
-        out.damping = p.damping;
+        rateTerms(sb, states[j].u, &rate, &out.shape_rate, &accel, damping, rate_stiffness);
+        out.mass = Eigen::MatrixXd::Identity(m, m) + (sb.mass - ref.mass);
+        out.stiffness = Lambda + (sb.stiffness - ref.stiffness) + rate_stiffness;
+        out.damping = damping;
     }
     return samples;
 }

@@ -16,8 +16,9 @@ namespace rotor3d {
 namespace {
 
 // Forward flight: march to the periodic response keeping the last revolution's states, take the rotating
-// modes about the azimuth-0 state, linearize the airloads about the state at every azimuth step and run the
-// Floquet analysis of the periodic modal system (solver/aeroelastic_linearization).
+// modes about the azimuth-0 state, linearize the structure (basis transported to each state,
+// solver/periodic_structure) and the airloads about the state at every azimuth step and run the Floquet
+// analysis of the periodic modal system (solver/aeroelastic_linearization).
 int runForwardFlightStability(RunContext& ctx, RotorCase& rc) {
     const CaseFile& c = ctx.case_file;
     const TransientSection& t = c.transient;
@@ -37,7 +38,8 @@ int runForwardFlightStability(RunContext& ctx, RotorCase& rc) {
     mo.modes = c.modal.modes;
     mo.shift_hz = c.modal.shift_hz;
     // The basis about the azimuth-0 state (the end of the marched revolution), as in hover.
-    const ModalResult basis = solveModes(*rc.system, mo, sim.state().u, rc.frame, true);
+    const Eigen::VectorXd u_ref = sim.state().u;
+    const ModalResult basis = solveModes(*rc.system, mo, u_ref, rc.frame, true);
     const std::vector<std::string> labels = labelModes(rc.model.mesh, basis.shape);
     const int blades = rc.airloads->flight().blades;
     ctx.progress(fmt::format("stability: Floquet analysis, {} modes x {} azimuths{}", basis.shape.size(), states.size(),
@@ -46,7 +48,7 @@ int runForwardFlightStability(RunContext& ctx, RotorCase& rc) {
     fo.tolerance = c.stability.floquet_tolerance;
     fo.integrator = c.stability.floquet_integrator == "rk4" ? FloquetIntegrator::rk4 : FloquetIntegrator::magnus4;
     const FloquetAeroelasticResult fl =
-        forwardFlightAeroelasticModes(*rc.system, rc.frame, *rc.airloads, sim.inflow(), states, basis, labels, blades, fo);
+        forwardFlightAeroelasticModes(*rc.system, rc.frame, *rc.airloads, sim.inflow(), states, basis, labels, blades, fo, &u_ref);
 
     nlohmann::json s = summaryBase(ctx, rc.model, rc.system->dofs().equations());
     const double rev_hz = c.rotor.rpm / 60.0;

@@ -26,7 +26,6 @@ MarchedResponse marchToPeriodicResponse(RunContext& ctx, RotorCase& rc, const Ro
             slot.azimuth = sample.azimuth;
             slot.u = state.u;
             slot.v = state.v;
-            slot.a = state.a;
         });
     sim.setControls(controls);
     sim.start(rotorStartState(ctx, rc, controls.collective + controls.cosine), rotorThrustGuess(c, rc.solidity, controls.collective));

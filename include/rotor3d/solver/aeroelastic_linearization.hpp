@@ -78,10 +78,11 @@ struct FloquetAeroelasticResult {
 // `rotor_blades` <= 1: the one blade over a revolution (exact for identical blades not coupled through the
 // hub, inflow frozen, as here). > 1: the N-blade rotor (blade b at psi + 2 pi b / N) over 1/N revolution with
 // the blade shift (floquetAnalysisIdenticalBlades): the exponents once per multiblade coordinate.
+// `basis_state`: the state the basis was computed about (default: the periodic state nearest azimuth 0).
 FloquetAeroelasticResult forwardFlightAeroelasticModes(const StructuralSystem& system, const RotatingFrame& frame,
                                                        const BladeAirloads& airloads, const InducedInflow& inflow,
                                                        const std::vector<AzimuthState>& periodic_states, const ModalResult& basis,
                                                        const std::vector<std::string>& basis_labels, int rotor_blades = 1,
-                                                       const FloquetOptions& options = {});
+                                                       const FloquetOptions& options = {}, const Eigen::VectorXd* basis_state = nullptr);
 
 }  // namespace rotor3d
