@@ -66,7 +66,11 @@ std::string untrimmedCase(const std::string& dir, const std::string& name, bool 
     for (const auto& [from, to] : {std::pair<std::string, std::string>{"cyclic_sin_deg = -2.63\n", "cyclic_sin_deg = 0.0\n"},
                                    {"cyclic_cos_deg = 0.39\n", "cyclic_cos_deg = 0.0\n"}})
         text.replace(text.find(from), from.size(), to);
-    if (without_body) text.erase(text.find("[body]"), text.find("[stability]") - text.find("[body]"));
+    if (without_body) {  // the table headers at line starts (the header comment names them too)
+        const auto from = text.find("\n[body]\n"), to = text.find("\n[stability]\n");
+        EXPECT_TRUE(from != std::string::npos && to != std::string::npos && from < to);
+        text.erase(from, to - from);
+    }
     std::filesystem::create_directories(dir);
     const std::string path = dir + "/" + name + ".toml";
     std::ofstream(path) << text;
