@@ -31,8 +31,8 @@ std::string itrForwardFlightCase() {
         EXPECT_NE(at, std::string::npos) << from;
         if (at != std::string::npos) text.replace(at, from.size(), to);
     }
-    text += "\n[shake]\nexcitation = \"cyclic_cos\"\ntarget = \"regressing_lag\"\namplitude_deg = 0.5\ncycles = 4\nstart_revolutions = 6\n"
-            "decay_revolutions = 20\nskip_revolutions = 0.5\nsignal = \"tip_lag\"\n";
+    text += "\n[shake]\nexcitation = \"cyclic_cos\"\ntarget = \"regressing_lag\"\namplitude_deg = 0.5\ncycles = 3\nstart_revolutions = 4\n"
+            "decay_revolutions = 14\nskip_revolutions = 0.5\nsignal = \"tip_lag\"\n";
     return text;
 }
 
@@ -58,11 +58,12 @@ TEST(ShakeDecay, ElasticBladeForwardFlightMatchesPerAzimuthFloquet) {
         const double sigma = m["decay_rate_per_s"].get<double>(), f = m["frequency_hz"].get<double>();
         std::printf("  %-20s shake %.4f Hz %.4f 1/s | Floquet %.4f Hz %.4f 1/s | %+.2f %% decay, %+.2f %% frequency\n",
                     m["method"].get<std::string>().c_str(), f, sigma, f_fl, sigma_fl, 100 * (sigma_fl / sigma - 1), 100 * (f_fl / f - 1));
-        // Observed (30 decay revolutions): shake -0.3216 (matrix pencil) / -0.3211 1/s (moving block), 8.098 Hz; Floquet
-        // -0.3133 1/s (-2.6 %), 8.147 Hz (+0.6 %). With the structure frozen at azimuth 0 the Floquet lag decay was
-        // -0.4384 1/s (+36 %). Tolerances: 5 % on the decay rate (twice the observed; the shake's method spread is 0.2 %,
-        // the rest is the fit of a 1.5 s record with the periodic images f -+ 1/rev), 1.5 % on the frequency (the
-        // 0.6 % offset is also there with the old linearization: not from the structure's azimuth variation).
+        // Observed: shake -0.3229 (matrix pencil) / -0.3183 1/s (moving block), 8.098 Hz; Floquet -0.3133 1/s (-3.0 / -1.6 %),
+        // 8.147 Hz (+0.6 %); with 30 decay revolutions instead of 14 the shake gives -0.3216 / -0.3211 1/s (Floquet -2.6 %).
+        // With the structure frozen at azimuth 0 the Floquet lag decay was -0.4384 1/s (+36 %). Tolerances: 5 % on the decay
+        // rate (1.7x the observed; the shake's method spread is 1.4 % in this 1 s record with the periodic images f -+ 1/rev),
+        // 1.5 % on the frequency (the 0.6 % offset is also there with the old linearization: not from the structure's
+        // azimuth variation, not explained).
         EXPECT_NEAR(sigma_fl / sigma, 1.0, 0.05) << m["method"];
         EXPECT_NEAR(f_fl / f, 1.0, 0.015) << m["method"];
     }
