@@ -211,7 +211,6 @@ int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
     };
 
     nlohmann::json summary = summaryBase(ctx, rc.model, rc.system->dofs().equations());
-    const double rev_hz = c.rotor.rpm / 60.0;
     nlohmann::json list = nlohmann::json::array(), structural = nlohmann::json::array();
     std::string md = fmt::format("# {} — rotor-system stability ({})\n\n{} blades, {} rpm, mu {:.4f}, controls {} / {} / {} deg, "
                                  "C_T/sigma {:.4f}; body: {}; dynamic inflow: {}; {} states.\n\n"
