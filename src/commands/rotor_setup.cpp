@@ -168,32 +168,40 @@ std::optional<HoverStart> hoverAeroelasticStart(const RunContext& ctx, RotorCase
     const double norm = f.density * M_PI * f.radius * f.radius * std::pow(f.omega * f.radius, 2);
     HoverStart h{rotorStartState(ctx, rc, pitch), initial_ct, 0};
     const Eigen::VectorXd v = Eigen::VectorXd::Zero(h.state.size());
-    constexpr int kMaxIterations = 40;
+    constexpr int kMaxPasses = 80;
     constexpr double kTolerance = 1e-7;  // relative change of the state
-    for (h.iterations = 1; h.iterations <= kMaxIterations; ++h.iterations) {
+    static const bool trace = std::getenv("ROTOR3D_TRACE_HOVER_START") != nullptr;  // developer hook
+    // A warm-started static solve applies its loads at once: where the full airloads are too large a step for
+    // Newton (a soft root: pitch link, flexbeam), a pass applies a fraction of them, halved on failure and
+    // doubled on success (the fixed point only needs the last pass at the full load).
+    double fraction = 1.0;
+    for (int pass = 1; pass <= kMaxPasses; ++pass) {
         sim.start(h.state, h.thrust_coefficient);  // sets the inflow of this C_T
         Eigen::VectorXd force = Eigen::VectorXd::Zero(h.state.size());
         std::vector<StationLoad> stations;
         rc.airloads->nodalForces(0.0, h.state, v, sim.inflow(), force, &stations);
         const double ct = f.blades * rc.airloads->resultant(0.0, stations).thrust / norm;
-        // The airloads grow over the first passes: a warm-started static solve applies its loads at once.
-        constexpr int kRamp = 5;
-        if (h.iterations < kRamp) force *= static_cast<double>(h.iterations) / kRamp;
+        force *= fraction;
         const StaticResult r = centrifugalState(ctx, rc.model, *rc.system, rc.frame, pitch, &h.state, &force);
         if (!r.converged) {
-            ctx.progress(fmt::format("  hover start pass {}: static solve failed: {}", h.iterations, r.failure));
-            return std::nullopt;
+            if (trace) std::fprintf(stderr, "hover start pass %d: static solve failed at load fraction %.4f\n", pass, fraction);
+            fraction *= 0.5;
+            if (fraction < 1.0 / 256) return std::nullopt;
+            continue;
         }
         const double change = (r.displacement - h.state).norm() / std::max(r.displacement.norm(), 1e-30);
         const double ct_change = std::abs(ct - h.thrust_coefficient);
+        if (trace)
+            std::fprintf(stderr, "hover start pass %d: load fraction %.4f, state change %.3e, C_T %.6f -> %.6f\n", pass, fraction,
+                         change, h.thrust_coefficient, ct);
         // Under-relaxed: the airloads stiffen or soften the pitch (their moment about the elastic axis) and the
         // inflow lowers the lift; 0.7 keeps a soft root (a pitch link) from overshooting.
         constexpr double w = 0.7;
-        if (std::getenv("ROTOR3D_TRACE_HOVER_START"))
-            std::fprintf(stderr, "hover start pass %d: state change %.3e, C_T %.6f -> %.6f\n", h.iterations, change, h.thrust_coefficient, ct);
         h.state += w * (r.displacement - h.state);
         h.thrust_coefficient += w * (ct - h.thrust_coefficient);
-        if (change < kTolerance && ct_change < kTolerance * std::max(std::abs(ct), 1e-3)) return h;
+        h.iterations = pass;
+        if (fraction == 1.0 && change < kTolerance && ct_change < kTolerance * std::max(std::abs(ct), 1e-3)) return h;
+        fraction = std::min(1.0, 2.0 * fraction);
     }
     return std::nullopt;
 }
