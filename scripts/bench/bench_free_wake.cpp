@@ -3,12 +3,12 @@
 // 0.17 R, seed 002) in hover at C_T/sigma ~ 0.1 with a fixed bound circulation (the wake alone) or,
 // with --coupled, the rigid-blade lifting line iterated with it (solveRigidFreeWake).
 // Usage: bench_free_wake [--coupled] [--turns 6] [--step 5] [--far 2] [--pc] [--mu 0] [--single] [--march N]
-//   [--gamma-relax 0.5] [--core 0.1] [--iterations 300] [--freeze N] [--1rev A]
+//   [--gamma-relax 0.5] [--core 0.1] [--iterations 300] [--freeze N] [--settle N] [--1rev A] [--linear] [--ct-sigma 0.1]
 //   --mu: advance ratio (shaft not tilted); --single: the upper rotor alone; --march N: time marching instead of
 //   the relaxation (fixed circulation: N revolutions; --coupled: one revolution per circulation update);
 //   --gamma-relax: circulation under-relaxation; --core: r_c0 / c; --iterations: coupled iterations;
 //   --freeze N: after the coupled solve, N more wake iterations with its circulation frozen; --1rev A: the fixed
-//   circulation times (1 + A sin psi). ROTOR3D_TRACE_WAKE=1 prints the coupled iterations' changes.
+//   circulation times (1 + A sin psi); --settle N: N wake iterations under the start's circulation before coupling. ROTOR3D_TRACE_WAKE=1 prints the coupled iterations' changes.
 #include <omp.h>
 
 #include <chrono>
@@ -34,9 +34,9 @@ double cpuSeconds() {
 }  // namespace
 
 int main(int argc, char** argv) {
-    bool coupled = false, pc = false, single = false;
-    double turns = 6, step = 5, far = 2, mu = 0, gamma_relaxation = 0.5, core = 0.1, one_per_rev = 0.0;
-    int march = 0, iterations_max = 300, freeze = 0;
+    bool coupled = false, pc = false, single = false, linear = false;
+    double turns = 6, step = 5, far = 2, mu = 0, gamma_relaxation = 0.5, core = 0.1, one_per_rev = 0.0, loading = 0.1;
+    int march = 0, iterations_max = 300, freeze = 0, settle = 0;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--coupled") coupled = true;
@@ -47,11 +47,14 @@ int main(int argc, char** argv) {
         else if (a == "--mu" && i + 1 < argc) mu = std::stod(argv[++i]);
         else if (a == "--march" && i + 1 < argc) march = std::stoi(argv[++i]);
         else if (a == "--single") single = true;
+        else if (a == "--linear") linear = true;
+        else if (a == "--ct-sigma" && i + 1 < argc) loading = std::stod(argv[++i]);
         else if (a == "--gamma-relax" && i + 1 < argc) gamma_relaxation = std::stod(argv[++i]);
         else if (a == "--core" && i + 1 < argc) core = std::stod(argv[++i]);
         else if (a == "--1rev" && i + 1 < argc) one_per_rev = std::stod(argv[++i]);
         else if (a == "--iterations" && i + 1 < argc) iterations_max = std::stoi(argv[++i]);
         else if (a == "--freeze" && i + 1 < argc) freeze = std::stoi(argv[++i]);
+        else if (a == "--settle" && i + 1 < argc) settle = std::stoi(argv[++i]);
     }
     const double R = 0.605, omega = 2537 * 2 * pi / 60, chord = 0.1 * R, root = 0.1 * R;
     const int panels = 20;
@@ -90,6 +93,17 @@ int main(int argc, char** argv) {
         options.circulation_relaxation = gamma_relaxation;
         options.max_iterations = iterations_max;
         const PitchControls controls{12 * pi / 180, 0, 0};
+        if (settle > 0) {  // --settle N: the start's circulation (one coupled update), then N wake iterations frozen
+            RigidFreeWakeOptions first = options;
+            first.max_iterations = 1, first.min_iterations = 1;
+            solveRigidFreeWake(wake, std::vector<FreeWakeBlade>(rotor_count, blade), std::vector<PitchControls>(rotor_count, controls), first);
+            for (int rev = 0; rev < settle; ++rev) change = wake.iterate();
+            std::printf("  settled %d wake iterations under the start's circulation: change %.3e R\n", settle, change);
+            if (std::getenv("BENCH_PRINT_TIP")) {
+                for (int k = 0; k < wake.azimuthSteps(); ++k) std::printf("%.3g ", wake.tipVortexStrength(0, 0, k));
+                std::printf("\n");
+            }
+        }
         const auto result = solveRigidFreeWake(wake, std::vector<FreeWakeBlade>(rotor_count, blade),
                                                std::vector<PitchControls>(rotor_count, controls), options);
         iterations = result.iterations, converged = result.converged, change = result.wake_change;
@@ -104,7 +118,7 @@ int main(int argc, char** argv) {
     } else {
         // Bound circulation of an ideally twisted blade (Gamma constant) at C_T/sigma ~ 0.1 per rotor.
         const double sigma = 2 * chord * (R - root) / (pi * R * R);
-        const double ct = 0.1 * sigma;
+        const double ct = loading * sigma;
         // Kutta-Joukowski: T = N_b rho Omega Gamma (R^2 - r_root^2) / 2 = C_T rho pi R^2 (Omega R)^2.
         const double gamma = ct * pi * R * R * (omega * R) * (omega * R) / (2 * omega * 0.5 * (R * R - root * root));
         std::vector<RotorCirculationHistory> history(rotor_count, RotorCirculationHistory(2));
@@ -113,7 +127,9 @@ int main(int argc, char** argv) {
                 rotor[b].circulation.assign(wake.azimuthSteps(), std::vector<double>(panels, gamma));
                 for (int k = 0; k < wake.azimuthSteps(); ++k) {  // --1rev: Gamma (1 + A sin psi_blade)
                     const double psi = 2 * pi * (double(k) / wake.azimuthSteps() + double(b) / rotor.size());
-                    for (double& g : rotor[b].circulation[k]) g *= 1 + one_per_rev * std::sin(psi);
+                    for (int j = 0; j < panels; ++j)  // --linear: Gamma proportional to r (same thrust: x 1.5 at the tip)
+                        rotor[b].circulation[k][j] *= (1 + one_per_rev * std::sin(psi)) *
+                                                      (linear ? 0.5 * (edges[j] + edges[j + 1]) / R * 1.5 : 1.0);
                 }
             }
         wake.setCirculation(history);
