@@ -161,12 +161,13 @@ Eigen::VectorXd rotorStartState(const RunContext& ctx, const RotorCase& rc, doub
     return r.displacement;
 }
 
-std::optional<HoverStart> hoverAeroelasticStart(const RunContext& ctx, RotorCase& rc, double pitch, double initial_ct) {
+std::optional<HoverStart> hoverAeroelasticStart(const RunContext& ctx, RotorCase& rc, double pitch, double initial_ct,
+                                                const Eigen::VectorXd& centrifugal_state) {
     if (!rc.airloads) return std::nullopt;
     const FlightCondition& f = rc.airloads->flight();
     RotorSimulation& sim = *rc.simulation;
     const double norm = f.density * M_PI * f.radius * f.radius * std::pow(f.omega * f.radius, 2);
-    HoverStart h{rotorStartState(ctx, rc, pitch), initial_ct, 0};
+    HoverStart h{centrifugal_state, initial_ct, 0};
     const Eigen::VectorXd v = Eigen::VectorXd::Zero(h.state.size());
     constexpr int kMaxPasses = 80;
     constexpr double kTolerance = 1e-7;  // relative change of the state

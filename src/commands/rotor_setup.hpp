@@ -43,7 +43,9 @@ struct HoverStart {
     double thrust_coefficient = 0.0;
     int iterations = 0;
 };
-std::optional<HoverStart> hoverAeroelasticStart(const RunContext& ctx, RotorCase& rc, double pitch, double initial_ct);
+// `centrifugal_state`: rotorStartState at the same pitch (the first pass's warm start).
+std::optional<HoverStart> hoverAeroelasticStart(const RunContext& ctx, RotorCase& rc, double pitch, double initial_ct,
+                                                const Eigen::VectorXd& centrifugal_state);
 
 // Rough C_T at a collective (rad) to start the inflow: blade-element/momentum at the 3/4-radius pitch.
 double rotorThrustGuess(const CaseFile& c, double solidity, double collective);

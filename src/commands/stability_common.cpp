@@ -33,13 +33,14 @@ MarchedResponse marchToPeriodicResponse(RunContext& ctx, RotorCase& rc, const Ro
     // Hover: start at the static aeroelastic equilibrium (the march then has no start transient to settle).
     const bool steady = c.stability.hover_start == "static" && rc.airloads && rc.airloads->flight().advanceRatio() == 0.0 &&
                         controls.cosine == 0.0 && controls.sine == 0.0;
-    const std::optional<HoverStart> hover = steady ? hoverAeroelasticStart(ctx, rc, pitch, ct_guess) : std::nullopt;
+    const Eigen::VectorXd centrifugal = rotorStartState(ctx, rc, pitch);
+    const std::optional<HoverStart> hover = steady ? hoverAeroelasticStart(ctx, rc, pitch, ct_guess, centrifugal) : std::nullopt;
     if (hover) {
         ctx.progress(fmt::format("stability: static aeroelastic hover start in {} passes (C_T {:.5f})", hover->iterations, hover->thrust_coefficient));
         sim.start(hover->state, hover->thrust_coefficient);
     } else {
         if (steady) ctx.progress("stability: the static aeroelastic hover start did not converge; starting from the centrifugal state");
-        sim.start(rotorStartState(ctx, rc, pitch), ct_guess);
+        sim.start(centrifugal, ct_guess);
     }
     ctx.progress(message);
     MarchedResponse out;
