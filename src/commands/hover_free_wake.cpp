@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "piecewise_linear.hpp"
 #include "wake_settings.hpp"
 #include "rotor3d/aero/free_wake.hpp"
 #include "rotor3d/core/error.hpp"
@@ -42,13 +43,6 @@ fig.suptitle(open(os.path.join(here, "wake_title.txt")).read())
 fig.tight_layout(); fig.savefig(os.path.join(here, "wake_geometry.png"))
 )PY";
 
-double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
-    if (at <= x.front()) return y.front();
-    for (std::size_t i = 1; i < x.size(); ++i)
-        if (at <= x[i]) return y[i - 1] + (y[i] - y[i - 1]) * (at - x[i - 1]) / (x[i] - x[i - 1]);
-    return y.back();
-}
-
 }  // namespace
 
 nlohmann::json hoverFreeWake(RunContext& ctx, const Model& model) {
@@ -66,8 +60,8 @@ nlohmann::json hoverFreeWake(RunContext& ctx, const Model& model) {
     aero::FreeWakeBlade blade;
     for (int j = 0; j < w.panels; ++j) {
         const double r_over_R = 0.5 * (edges[j] + edges[j + 1]) / R;
-        blade.chord.push_back(interpolate(c.aero.r_over_R, c.aero.chord_over_R, r_over_R) * R);
-        blade.twist.push_back(interpolate(c.aero.r_over_R, c.aero.twist_deg, r_over_R) * kPi / 180);
+        blade.chord.push_back(interpolateClamped(c.aero.r_over_R, c.aero.chord_over_R, r_over_R) * R);
+        blade.twist.push_back(interpolateClamped(c.aero.r_over_R, c.aero.twist_deg, r_over_R) * kPi / 180);
     }
     const AirfoilModel airfoils(c);
     blade.polar = [&](double alpha, double mach, double radius) {
@@ -80,7 +74,7 @@ nlohmann::json hoverFreeWake(RunContext& ctx, const Model& model) {
     upper.radius = R;
     upper.rotational_speed = omega;
     upper.panel_edges = edges;
-    upper.tip_chord = interpolate(c.aero.r_over_R, c.aero.chord_over_R, 1.0) * R;
+    upper.tip_chord = interpolateClamped(c.aero.r_over_R, c.aero.chord_over_R, 1.0) * R;
     std::vector<aero::FreeWakeRotor> rotors{upper};
     if (c.coaxial.given) {
         aero::FreeWakeRotor lower = upper;

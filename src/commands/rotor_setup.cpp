@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <fmt/core.h>
 
+#include "piecewise_linear.hpp"
 #include "rotating.hpp"
 #include "wake_settings.hpp"
 #include "rotor3d/core/error.hpp"
@@ -12,39 +13,28 @@
 namespace rotor3d {
 
 namespace {
-// [aero] twist_deg interpolated linearly at r/R, held constant outside the planform's stations.
-double planformTwistDeg(const CaseFile& c, double r_over_R) {
-    const auto& r = c.aero.r_over_R;
-    const auto& t = c.aero.twist_deg;
-    if (r.empty()) return 0.0;
-    if (r_over_R <= r.front()) return t.front();
-    for (std::size_t i = 0; i + 1 < r.size(); ++i)
-        if (r_over_R <= r[i + 1]) return t[i] + (t[i + 1] - t[i]) * (r_over_R - r[i]) / (r[i + 1] - r[i]);
-    return t.back();
-}
+double planformTwistDeg(const CaseFile& c, double r_over_R) { return interpolateClamped(c.aero.r_over_R, c.aero.twist_deg, r_over_R); }
 
 // The time-domain airloads take each station's pitch from the mesh; [aero] twist_deg only feeds the rigid-blade
 // estimates. A box mesh without the segments' twist under a twisted planform silently flies an untwisted blade:
 // warn when most stations' mesh pitch differs from the planform's by more than a degree.
 void warnTwistMismatch(const RunContext& ctx, const BladeAirloads& airloads, double radius) {
     const std::size_t n = airloads.stationCount();
-    std::size_t off = 0, worst = 0;
-    double worst_diff = 0.0;
+    std::size_t off = 0;
+    double worst_r = 0.0, worst_mesh = 0.0, worst_twist = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-        const double mesh_deg = airloads.stationPitch(i) * 180.0 / M_PI;
-        const double diff = mesh_deg - planformTwistDeg(ctx.case_file, airloads.stationRadius(i) / radius);
-        if (std::abs(diff) > 1.0) ++off;
-        if (std::abs(diff) > std::abs(worst_diff)) worst_diff = diff, worst = i;
+        const double r = airloads.stationRadius(i) / radius, mesh_deg = airloads.stationPitch(i) * 180.0 / M_PI;
+        const double twist_deg = planformTwistDeg(ctx.case_file, r);
+        if (std::abs(mesh_deg - twist_deg) > 1.0) ++off;
+        if (std::abs(mesh_deg - twist_deg) >= std::abs(worst_mesh - worst_twist)) worst_r = r, worst_mesh = mesh_deg, worst_twist = twist_deg;
     }
     if (2 * off <= n) return;  // printed with --quiet too: it changes what the results mean
-    const double r = airloads.stationRadius(worst) / radius;
     fmt::print(stderr,
                "rotor3d: warning: {}: the mesh's pitch differs from [aero] twist_deg by more than 1 deg at {} of {} "
                "stations (at r/R = {:.3f}: mesh {:.2f} deg, twist_deg {:.2f} deg). The airloads use the mesh's pitch "
                "plus the joint command; twist_deg is used only by the rigid-blade estimates. Twist the mesh "
                "([[mesh.segment]] twist_deg) or make twist_deg match it.\n",
-               ctx.case_file.path.string(), off, n, r, airloads.stationPitch(worst) * 180.0 / M_PI,
-               planformTwistDeg(ctx.case_file, r));
+               ctx.case_file.path.string(), off, n, worst_r, worst_mesh, worst_twist);
 }
 }  // namespace
 
@@ -164,9 +154,8 @@ Eigen::VectorXd rotorStartState(const RunContext& ctx, const RotorCase& rc, doub
 std::optional<HoverStart> hoverAeroelasticStart(const RunContext& ctx, RotorCase& rc, double pitch, double initial_ct,
                                                 const Eigen::VectorXd& centrifugal_state) {
     if (!rc.airloads) return std::nullopt;
-    const FlightCondition& f = rc.airloads->flight();
+    const int blades = rc.airloads->flight().blades;
     RotorSimulation& sim = *rc.simulation;
-    const double norm = f.density * M_PI * f.radius * f.radius * std::pow(f.omega * f.radius, 2);
     HoverStart h{centrifugal_state, initial_ct, 0};
     const Eigen::VectorXd v = Eigen::VectorXd::Zero(h.state.size());
     constexpr int kMaxPasses = 80;
@@ -181,7 +170,7 @@ std::optional<HoverStart> hoverAeroelasticStart(const RunContext& ctx, RotorCase
         Eigen::VectorXd force = Eigen::VectorXd::Zero(h.state.size());
         std::vector<StationLoad> stations;
         rc.airloads->nodalForces(0.0, h.state, v, sim.inflow(), force, &stations);
-        const double ct = f.blades * rc.airloads->resultant(0.0, stations).thrust / norm;
+        const double ct = blades * rc.airloads->resultant(0.0, stations).thrust / rc.thrust_normalization;
         force *= fraction;
         const StaticResult r = centrifugalState(ctx, rc.model, *rc.system, rc.frame, pitch, &h.state, &force);
         if (!r.converged) {

@@ -1,5 +1,6 @@
 // Equivalent rigid-blade rotor of a 3D blade case and its trim Jacobian (trim_jacobian.hpp).
 #include "trim_jacobian.hpp"
+#include "piecewise_linear.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,16 +10,6 @@
 #include "rotor3d/solver/modal_analysis.hpp"
 
 namespace rotor3d {
-
-namespace {
-double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
-    if (x.empty()) return 0.0;
-    if (at <= x.front()) return y.front();
-    for (std::size_t i = 0; i + 1 < x.size(); ++i)
-        if (at <= x[i + 1]) return y[i] + (y[i + 1] - y[i]) * (at - x[i]) / (x[i + 1] - x[i]);
-    return y.back();
-}
-}  // namespace
 
 double rotatingFlapFrequency(const RotorCase& rc, const Eigen::VectorXd& u) {
     ModalOptions mo;
@@ -45,7 +36,7 @@ EquivalentRigidRotor equivalentRigidRotor(const CaseFile& c, const RotorCase& rc
     double w_sum = 0, chord = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (const StationLoad& s : stations) {
         const double x = s.radius / R, w = x * x * s.width;
-        const double twist = c.aero.twist_deg.empty() ? 0.0 : interpolate(c.aero.r_over_R, c.aero.twist_deg, x) * M_PI / 180.0;
+        const double twist = c.aero.twist_deg.empty() ? 0.0 : interpolateClamped(c.aero.r_over_R, c.aero.twist_deg, x) * M_PI / 180.0;
         w_sum += w;
         chord += w * s.chord;
         sx += w * x;
