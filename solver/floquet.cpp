@@ -269,7 +269,8 @@ FloquetResult exponents(const Eigen::MatrixXd& reduced, double interval, double 
                     series[j] = x * std::exp(-eta0[p] * t);  // periodic part over T
                 }
                 fft.fwd(spectrum, series);
-                for (int j = 0; j < M; ++j) energy[j] += std::norm(spectrum[j]);
+                const double weight = r < static_cast<int>(o.identification_weights.size()) ? o.identification_weights[r] : 1.0;
+                for (int j = 0; j < M; ++j) energy[j] += weight * std::norm(spectrum[j]);
             }
             int best = 0;
             energy.maxCoeff(&best);
@@ -311,6 +312,8 @@ std::vector<int> identificationRows(int n, const FloquetOptions& o) {
     }
     for (int r : o.identification_rows)
         if (r < 0 || r >= n) throw InputError("Floquet analysis: identification row " + std::to_string(r) + " is outside the state");
+    if (!o.identification_weights.empty() && o.identification_weights.size() != o.identification_rows.size())
+        throw InputError("Floquet analysis: one identification weight per identification row is required");
     return o.identification_rows;
 }
 

@@ -134,6 +134,17 @@ std::string modeFamily(const Mesh& mesh, const std::vector<std::vector<int>>& se
 
 std::string modeFamily(const Mesh& mesh, const Eigen::VectorXd& u) { return modeFamily(mesh, labelSections(mesh), u); }
 
+Eigen::VectorXd modeSignature(const Mesh& mesh, const Eigen::VectorXd& u) {
+    const std::vector<std::vector<int>> sections = labelSections(mesh);
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(4 * static_cast<Eigen::Index>(sections.size()));
+    for (std::size_t k = 0; k < sections.size(); ++k) {
+        const SectionMotion m = sectionMotion(mesh, u, sections[k]);
+        s.segment<3>(4 * k) = m.translation;
+        s[4 * k + 3] = m.twist * m.gyration_radius;
+    }
+    return s;
+}
+
 std::vector<std::string> labelModes(const Mesh& mesh, const std::vector<Eigen::VectorXd>& shapes) {
     const std::vector<std::vector<int>> sections = labelSections(mesh);
     std::map<std::string, int> count;

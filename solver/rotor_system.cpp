@@ -55,29 +55,26 @@ Eigen::Matrix2d bladeFromFixedDerivative(double psi) {  // d R_b / d psi
     return R;
 }
 
-PeriodicMatrixInterpolant makeInterpolant(const RotorSystemInput& in) {
-    if (in.aero.empty()) return PeriodicMatrixInterpolant({Eigen::MatrixXd::Zero(1, 1)}, 2.0 * M_PI / in.omega);
-    return PeriodicMatrixInterpolant(in.aero, 2.0 * M_PI / in.omega);
+PeriodicMatrixInterpolant makeAeroInterpolant(const std::vector<Eigen::MatrixXd>& aero, double period) {
+    if (aero.empty()) return PeriodicMatrixInterpolant({Eigen::MatrixXd::Zero(1, 1)}, period);
+    return PeriodicMatrixInterpolant(aero, period);
 }
 
-// The packed structural samples [M C K A B F; J] ((m + 3) x (3 m + 6)); none: a placeholder.
-PeriodicMatrixInterpolant makeStructureInterpolant(const RotorSystemInput& in) {
-    const double period = 2.0 * M_PI / in.omega;
-    if (in.structure.empty()) return PeriodicMatrixInterpolant({Eigen::MatrixXd::Zero(1, 1)}, period);
-    const Eigen::Index m = in.blade_stiffness.rows();
-    if (in.structure.size() != in.aero.size())
+// The packed structural samples [M C K A B F; J] ((m + 3) x (3 m + 6)) of one blade; none: a placeholder.
+PeriodicMatrixInterpolant makeStructureInterpolant(const BladeLinearization& blade, Eigen::Index m, bool body, double period) {
+    if (blade.structure.empty()) return PeriodicMatrixInterpolant({Eigen::MatrixXd::Zero(1, 1)}, period);
+    if (blade.structure.size() != blade.aero.size())
         throw InputError("rotor system: one structural sample per aerodynamic sample is required");
-    const bool body = in.body.enabled;
-    if (body && in.inertia_samples.size() != in.structure.size())
+    if (body && blade.inertia_samples.size() != blade.structure.size())
         throw InputError("rotor system: one blade-body inertia per structural sample is required");
     std::vector<Eigen::MatrixXd> packed;
-    for (std::size_t j = 0; j < in.structure.size(); ++j) {
-        if (in.structure[j].rows() != m || in.structure[j].cols() != 3 * m)
+    for (std::size_t j = 0; j < blade.structure.size(); ++j) {
+        if (blade.structure[j].rows() != m || blade.structure[j].cols() != 3 * m)
             throw InputError("rotor system: a structural sample must be m x 3m ([M C K])");
         Eigen::MatrixXd P = Eigen::MatrixXd::Zero(m + 3, 3 * m + 6);
-        P.topLeftCorner(m, 3 * m) = in.structure[j];
-        const BladeBodyInertia& I = body ? in.inertia_samples[j] : in.inertia;
+        P.topLeftCorner(m, 3 * m) = blade.structure[j];
         if (body) {
+            const BladeBodyInertia& I = blade.inertia_samples[j];
             P.block(0, 3 * m, m, 2) = I.A;
             P.block(0, 3 * m + 2, m, 2) = I.B;
             if (I.F.size()) P.block(0, 3 * m + 4, m, 2) = I.F;
@@ -86,6 +83,11 @@ PeriodicMatrixInterpolant makeStructureInterpolant(const RotorSystemInput& in) {
         packed.push_back(std::move(P));
     }
     return PeriodicMatrixInterpolant(packed, period);
+}
+
+// The reference blade's fields of the input as one blade's linearization.
+BladeLinearization referenceBlade(const RotorSystemInput& in) {
+    return {in.blade_stiffness, in.blade_damping, in.structure, in.inertia_samples, in.inertia, in.aero};
 }
 
 }  // namespace
@@ -210,14 +212,35 @@ Eigen::MatrixXd bladeAeroDerivatives(const StructuralSystem& system, const Rotat
     return Y;
 }
 
-RotorSystem::RotorSystem(RotorSystemInput in)
-    : input_(std::move(in)), aero_(makeInterpolant(input_)), structure_(makeStructureInterpolant(input_)) {
+RotorSystem::RotorSystem(RotorSystemInput in) : input_(std::move(in)) {
     const RotorSystemInput& i = input_;
     if (i.blades < 1) throw InputError("rotor system: at least one blade");
     if (!(i.omega > 0.0)) throw InputError("rotor system: the rotor speed must be positive");
-    m_ = static_cast<int>(i.blade_stiffness.rows());
-    if (m_ < 1 || i.blade_stiffness.cols() != m_ || i.blade_damping.rows() != m_ || i.blade_damping.cols() != m_)
-        throw InputError("rotor system: the blade's modal matrices must be square and of one size");
+    if (!i.own_blades.empty() && static_cast<int>(i.own_blades.size()) != i.blades)
+        throw InputError("rotor system: blades with their own model need one linearization per blade");
+    const std::vector<BladeLinearization> models = i.own_blades.empty() ? std::vector<BladeLinearization>{referenceBlade(i)} : i.own_blades;
+    const BladeLinearization& first = models.front();
+    m_ = static_cast<int>(first.stiffness.rows());
+    body_ = i.body.enabled ? 2 : 0;
+    inflow_ = i.dynamic_inflow ? 3 : 0;
+    second_order_ = i.blades * m_ + body_;
+    has_aero_ = !first.aero.empty();
+    has_structure_ = !first.structure.empty();
+    for (const BladeLinearization& b : models) {
+        if (m_ < 1 || b.stiffness.rows() != m_ || b.stiffness.cols() != m_ || b.damping.rows() != m_ || b.damping.cols() != m_)
+            throw InputError("rotor system: the blade's modal matrices must be square and of one size");
+        if (b.aero.empty() == has_aero_ || b.structure.empty() == has_structure_ ||
+            (has_aero_ && b.aero.size() != first.aero.size()))
+            throw InputError("rotor system: every blade needs the same aerodynamic and structural samples");
+        if (has_aero_ && (b.aero.front().rows() != m_ + 5 || b.aero.front().cols() != 2 * m_ + 6))
+            throw InputError("rotor system: the aerodynamic samples must be (m + 5) x (2 m + 6)");
+        if (body_ && (b.inertia.A.rows() != m_ || b.inertia.B.rows() != m_))
+            throw InputError("rotor system: the blade-body inertia must have one row per mode");
+        terms_.push_back({b.stiffness, b.damping, b.inertia, makeAeroInterpolant(b.aero, period()),
+                          makeStructureInterpolant(b, m_, body_ > 0, period())});
+    }
+    for (int b = 0; b < i.blades; ++b) blade_terms_.push_back(i.own_blades.empty() ? 0 : b);
+    dissimilar_ = !i.own_blades.empty();
     for (const auto* changes : {&i.stiffness_change, &i.damping_change}) {
         if (changes->empty()) continue;
         if (static_cast<int>(changes->size()) != i.blades)
@@ -227,17 +250,8 @@ RotorSystem::RotorSystem(RotorSystemInput in)
             dissimilar_ = dissimilar_ || c.cwiseAbs().maxCoeff() > 0.0;
         }
     }
-    body_ = i.body.enabled ? 2 : 0;
-    inflow_ = i.dynamic_inflow ? 3 : 0;
-    second_order_ = i.blades * m_ + body_;
-    has_aero_ = !i.aero.empty();
-    has_structure_ = !i.structure.empty();
-    if (has_aero_ && (i.aero.front().rows() != m_ + 5 || i.aero.front().cols() != 2 * m_ + 6))
-        throw InputError("rotor system: the aerodynamic samples must be (m + 5) x (2 m + 6)");
     if (i.dynamic_inflow && !has_aero_) throw InputError("rotor system: dynamic inflow needs the aerodynamic derivatives");
     if (body_) {
-        if (i.inertia.A.rows() != m_ || i.inertia.B.rows() != m_)
-            throw InputError("rotor system: the blade-body inertia must have one row per mode");
         for (int k = 0; k < 2; ++k) {
             const double I = tiltInertia(k);
             if (!(I > 0.0)) throw InputError("rotor system: the body and rotor inertia about each gimbal axis must be positive");
@@ -248,7 +262,11 @@ RotorSystem::RotorSystem(RotorSystemInput in)
     }
 }
 
-double RotorSystem::tiltInertia(int axis) const { return input_.body.inertia[axis] + rotorTiltInertia(input_.inertia, input_.blades); }
+double RotorSystem::tiltInertia(int axis) const {
+    double rotor = 0.0;
+    for (int b = 0; b < input_.blades; ++b) rotor += rotorTiltInertia(terms_[blade_terms_[b]].inertia, 1);
+    return input_.body.inertia[axis] + rotor;
+}
 
 void RotorSystem::evaluate(double t, Eigen::MatrixXd& Aout) const {
     const RotorSystemInput& in = input_;
@@ -265,22 +283,23 @@ void RotorSystem::evaluate(double t, Eigen::MatrixXd& Aout) const {
     for (int b = 0; b < N; ++b) {
         const double psi = Omega * t + 2.0 * M_PI * b / N;
         const int r = b * m;
+        const BladeTerms& blade = terms_[blade_terms_[b]];
         if (has_structure_) {
             // The blade about its own azimuth's periodic state (moving basis): [M C K A B F; J] and its rate.
-            structure_.evaluate((psi - in.first_azimuth) / Omega, S);
-            if (body_) structure_.derivative((psi - in.first_azimuth) / Omega, Sd);
+            blade.structure.evaluate((psi - in.first_azimuth) / Omega, S);
+            if (body_) blade.structure.derivative((psi - in.first_azimuth) / Omega, Sd);
             M.block(r, r, m, m) = S.block(0, 0, m, m);
             D.block(r, r, m, m) += S.block(0, m, m, m);
             K.block(r, r, m, m) += S.block(0, 2 * m, m, m);
         } else {
-            D.block(r, r, m, m) += in.blade_damping;
-            K.block(r, r, m, m) += in.blade_stiffness;
+            D.block(r, r, m, m) += blade.damping;
+            K.block(r, r, m, m) += blade.stiffness;
         }
         if (!in.damping_change.empty()) D.block(r, r, m, m) += in.damping_change[b];
         if (!in.stiffness_change.empty()) K.block(r, r, m, m) += in.stiffness_change[b];
         const Eigen::Matrix2d R = bladeFromFixed(psi), dR = Omega * bladeFromFixedDerivative(psi);
         if (has_aero_) {
-            aero_.evaluate((psi - in.first_azimuth) / Omega, Y);
+            blade.aero.evaluate((psi - in.first_azimuth) / Omega, Y);
             // Q = Yq q + Yqd q' + Yw w + Yl lambda + Yt alpha_y: to the left-hand side with a minus.
             K.block(r, r, m, m) -= Y.block(0, 0, m, m);
             D.block(r, r, m, m) -= Y.block(0, m, m, m);
@@ -309,7 +328,7 @@ void RotorSystem::evaluate(double t, Eigen::MatrixXd& Aout) const {
             }
         }
         if (body_ && !has_structure_) {
-            const BladeBodyInertia& I = in.inertia;
+            const BladeBodyInertia& I = blade.inertia;
             const Eigen::MatrixXd AR = I.A * R, BR = I.B * R;
             M.block(r, nb, m, 2) += AR;
             M.block(nb, r, 2, m) += AR.transpose();
@@ -550,8 +569,11 @@ RotorSystemResult floquetRotorModes(const RotorSystem& sys, const std::vector<st
     if (sys.identicalBlades()) {
         fl = floquetAnalysisCyclic(A, n, sys.period(), N, sys.bladeShift(), o);
     } else {
-        // A mode of dissimilar blades may live on any blade: every blade's rows (each in its own rotating frame).
+        // A mode of dissimilar blades may live on any blade: every blade's rows (each in its own rotating frame), and the
+        // body rows (one blade's energy: abar) weighted N to stand for the whole body against all N blades.
         for (int i = m; i < nb; ++i) o.identification_rows.push_back(i);
+        o.identification_weights.assign(o.identification_rows.size(), 1.0);
+        if (sys.hasBody()) o.identification_weights[m] = o.identification_weights[m + 1] = N;
         fl = floquetAnalysis(A, n, sys.period(), o);
     }
     RotorSystemResult result;
@@ -588,6 +610,13 @@ RotorSystemResult floquetRotorModes(const RotorSystem& sys, const std::vector<st
         mode.harmonic = e.harmonic;
         mode.body_fraction = sh.body / std::max(sh.body + sh.blade, 1e-300);
         if (sys.hasInflow()) mode.inflow_fraction = v.tail(3).norm() / std::max(v.norm(), 1e-300);
+        if (!sys.identicalBlades()) {
+            const Eigen::VectorXd energy = q.rowwise().squaredNorm();
+            Eigen::Index top = 0;
+            energy.maxCoeff(&top);
+            mode.blade = static_cast<int>(top);
+            mode.blade_share = energy[top] / std::max(energy.sum(), 1e-300);
+        }
         double w = e.frequency;  // rotating for blade-dominated modes, fixed for body-dominated ones
         const bool real_root = w < 1e-6 * std::hypot(e.decay_rate, w);
         if (sys.hasInflow() && (mode.inflow_fraction > 0.5 || (real_root && mode.inflow_fraction > 0.1))) {
@@ -612,6 +641,12 @@ RotorSystemResult floquetRotorModes(const RotorSystem& sys, const std::vector<st
                 fixed = regressing ? std::abs(w - harmonic * Omega) : w + harmonic * Omega;
             }
             mode.coordinate = coordinateName(sh.coordinate, N, sh, regressing);
+            if (mode.blade >= 0 && mode.blade_share > 0.9) {
+                // Dissimilar blades: a mode on one blade is every multiblade coordinate at once and has no single fixed-frame
+                // frequency (the hub sees nu +- n Omega); it is reported in the rotating frame, where it lives.
+                mode.coordinate = "blade";
+                fixed = w;
+            }
             mode.rotating_hz = w / (2.0 * M_PI);
             mode.rotating_damping_ratio = dampingRatio(e.decay_rate, w);
             mode.fixed_hz = fixed / (2.0 * M_PI);

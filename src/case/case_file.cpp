@@ -647,15 +647,91 @@ void readWake(const toml::table& t, const std::string& file, WakeSection& w) {
 
 }  // namespace
 
-CaseFile readCaseFile(const std::filesystem::path& path) {
+namespace {
+
+toml::table parseTomlFile(const std::filesystem::path& path, const std::string& what) {
     const std::string file = path.string();
-    if (!std::filesystem::exists(path)) throw InputError(file + ": case file not found");
-    toml::table root;
+    if (!std::filesystem::exists(path)) throw InputError(file + ": " + what + " not found");
     try {
-        root = toml::parse_file(file);
+        return toml::parse_file(file);
     } catch (const toml::parse_error& e) {
         throw InputError(fmt::format("{}:{}: TOML syntax error: {}", file, e.source().begin.line, e.description()));
     }
+}
+
+// [[blade]]: per blade, an optional overlay file (relative to the case's folder).
+void readBladeOverlays(TableReader& top, const std::filesystem::path& path, std::vector<std::filesystem::path>& overlays) {
+    const toml::node* n = top.get("blade");
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || !a->is_array_of_tables() || a->empty()) top.fail(n, "blade", "expected [[blade]] tables, one per blade");
+    int i = 0;
+    for (const auto& item : *a) {
+        TableReader r(*item.as_table(), fmt::format("blade[{}]", i++), path.string());
+        // A TOML file with this blade's [[material]], [mesh], [root], [[point_mass]] or [[rigid_body]], relative to the
+        // case's folder; absent or "": the case's own blade.
+        const std::string overlay = r.string("overlay", std::string());
+        std::filesystem::path p;
+        if (!overlay.empty()) {
+            p = std::filesystem::path(overlay).is_absolute() ? std::filesystem::path(overlay) : path.parent_path() / overlay;
+            if (!std::filesystem::exists(p)) r.fail(r.get("overlay"), "overlay", "file not found: " + p.string());
+        }
+        r.finish();
+        overlays.push_back(p);
+    }
+}
+
+// Recursive merge of an overlay into a base table (readBladeCase's rules). The overlay's nodes are moved, not
+// copied: a toml++ copy drops the source position that the error messages quote.
+void mergeTable(toml::table& base, toml::table& over) {
+    auto named = [](const toml::array& a) {
+        return a.is_array_of_tables() && std::all_of(a.begin(), a.end(), [](const toml::node& e) { return e.as_table()->get_as<std::string>("name"); });
+    };
+    for (auto&& [key, value] : over) {
+        toml::node* target = base.get(key);
+        if (value.is_table() && target && target->is_table()) {
+            mergeTable(*target->as_table(), *value.as_table());
+        } else if (value.is_array() && target && target->is_array() && named(*value.as_array()) && named(*target->as_array())) {
+            toml::array& into = *target->as_array();
+            for (toml::node& e : *value.as_array()) {
+                const std::string name = **e.as_table()->get_as<std::string>("name");
+                auto same = std::find_if(into.begin(), into.end(), [&](toml::node& b) { return **b.as_table()->get_as<std::string>("name") == name; });
+                if (same == into.end()) into.push_back(std::move(e));
+                else mergeTable(*same->as_table(), *e.as_table());
+            }
+        } else {
+            base.insert_or_assign(key, std::move(value));
+        }
+    }
+}
+
+CaseFile readCase(const toml::table& root, const std::filesystem::path& path);
+
+}  // namespace
+
+CaseFile readCaseFile(const std::filesystem::path& path) { return readCase(parseTomlFile(path, "case file"), path); }
+
+CaseFile readBladeCase(const CaseFile& c, int blade) {
+    if (blade < 0 || blade >= static_cast<int>(c.blade_overlays.size()) || c.blade_overlays[blade].empty()) return c;
+    const std::filesystem::path& overlay_path = c.blade_overlays[blade];
+    toml::table root = parseTomlFile(c.path, "case file");
+    toml::table overlay = parseTomlFile(overlay_path, "blade overlay");
+    static const std::set<std::string> structural = {"material", "mesh", "root", "point_mass", "rigid_body"};
+    for (auto&& [key, value] : overlay)
+        if (!structural.count(std::string(key.str())))
+            throw InputError(fmt::format("{}:{}: key '{}': not a blade property; a [[blade]] overlay accepts [[material]], [mesh], [root], "
+                                         "[[point_mass]], [[rigid_body]] (the rotor, aerodynamics and analysis come from {})",
+                                         overlay_path.string(), value.source().begin.line, key.str(), c.path.string()));
+    mergeTable(root, overlay);
+    CaseFile b = readCase(root, c.path);
+    b.blade_overlays = c.blade_overlays;
+    return b;
+}
+
+namespace {
+
+CaseFile readCase(const toml::table& root, const std::filesystem::path& path) {
+    const std::string file = path.string();
     CaseFile c;
     c.path = path;
     c.name = path.stem().string();
@@ -810,8 +886,14 @@ CaseFile readCaseFile(const std::filesystem::path& path) {
     if (const toml::table* t = top.subtable("shake")) readShake(*t, file, c.shake);
     if (c.mesh.kind == "none" && c.rigid_bodies.empty() && !c.aero.given)
         throw InputError(file + ": [mesh] kind = \"none\" needs at least one [[rigid_body]] on a [root] kind = \"joint\"");
+    readBladeOverlays(top, path, c.blade_overlays);
+    if (!c.blade_overlays.empty() && static_cast<int>(c.blade_overlays.size()) != c.aero.blades)
+        top.fail(top.get("blade"), "blade", fmt::format("{} [[blade]] tables for {} blades; accepted: one per blade ([aero] blades)",
+                                                      c.blade_overlays.size(), c.aero.blades));
     top.finish();
     return c;
 }
+
+}  // namespace
 
 }  // namespace rotor3d

@@ -62,8 +62,10 @@ public:
         : table_(table), prefix_(std::move(prefix)), file_(std::move(file)) {}
 
     [[noreturn]] void fail(const toml::node* node, const std::string& key, const std::string& what) const {
-        const int line = node ? static_cast<int>(node->source().begin.line) : static_cast<int>(table_.source().begin.line);
-        throw InputError(fmt::format("{}:{}: key '{}': {}", file_, line, qualified(key), what));
+        const toml::source_region& where = node ? node->source() : table_.source();
+        // A value merged in from another file (a [[blade]] overlay) names that file.
+        const std::string& file = where.path && !where.path->empty() ? *where.path : file_;
+        throw InputError(fmt::format("{}:{}: key '{}': {}", file, static_cast<int>(where.begin.line), qualified(key), what));
     }
     const std::string& file() const { return file_; }
     std::string qualified(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }

@@ -593,7 +593,7 @@ std::string caseKeysMarkdown(const std::filesystem::path& repo) {
     for (const auto& entry : fs::recursive_directory_iterator(examples)) {
         if (entry.path().extension() != ".toml") continue;
         const toml::table t = toml::parse_file(entry.path().string());
-        if (t.contains("sweep") || t.contains("command")) continue;
+        if (t.contains("sweep") || t.contains("command") || !t.contains("mesh")) continue;  // sweeps; [[blade]] overlays
         files.push_back(entry.path());
     }
     std::sort(files.begin(), files.end());

@@ -44,6 +44,9 @@ RotorCase makeRotorCase(const RunContext& ctx, bool aero, const JointPulse& puls
     if (aero && !c.aero.given)
         throw InputError(c.path.string() + ": " + ctx.options.command +
                          " needs an [aero] table (or [transient] aero = false for a structural transient)");
+    if (!c.blade_overlays.empty() && ctx.options.command != "stability")
+        fmt::print(stderr, "rotor3d: warning: {}: {} models identical blades (the case's own); the [[blade]] overlays are used by "
+                           "`stability` only\n", c.path.string(), ctx.options.command);
     RotorCase rc;
     rc.model = buildModel(c);
     requireValidJacobians(rc.model.mesh);

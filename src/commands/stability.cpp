@@ -114,7 +114,7 @@ int runStability(RunContext& ctx) {
     RotorCase rc = makeRotorCase(ctx, true);
     // Fixed-frame states (shaft-free gimbal body, dynamic inflow): the coupled rotor system.
     if (c.body.kind == "gimbal" || c.stability.dynamic_inflow || !c.stability.blade_frequency_scale.empty() ||
-        !c.stability.blade_damping_ratio.empty())
+        !c.stability.blade_damping_ratio.empty() || !c.blade_overlays.empty())
         return runRotorSystemStability(ctx, rc);
     if (rc.airloads->flight().advanceRatio() > 0.0) return runForwardFlightStability(ctx, rc);
     const TransientSection& t = c.transient;

@@ -22,12 +22,14 @@
 namespace rotor3d {
 namespace {
 
-GimbalBody gimbalFromCase(const CaseFile& c, const BladeBodyInertia& blade, int blades) {
+// `models`: the blades' linearizations (one: identical blades).
+GimbalBody gimbalFromCase(const CaseFile& c, const std::vector<BladeLinearization>& models, int blades) {
     GimbalBody g;
     g.enabled = true;
     g.pivot_height = c.body.pivot_height_m;
     g.inertia = c.body.inertia_kgm2;
-    const double rotor = rotorTiltInertia(blade, blades);
+    double rotor = 0.0;
+    for (int b = 0; b < blades; ++b) rotor += rotorTiltInertia(models[models.size() == 1 ? 0 : b].inertia, 1);
     for (int k = 0; k < 2; ++k) {
         if (c.body.frequency_hz[k] > 0.0) {
             gimbalAxisFromFrequency(g, k, c.body.frequency_hz[k], c.body.damping_ratio[k], rotor);
@@ -82,6 +84,122 @@ static nlohmann::json addBladeMistuning(const CaseFile& c, const std::vector<std
     return {{"frequency_scale", st.blade_frequency_scale}, {"damping_ratio", st.blade_damping_ratio}, {"modes", modes}};
 }
 
+namespace {
+
+// One blade's linearization about its marched periodic (or steady) response.
+struct LinearizedBlade {
+    BladeLinearization terms;
+    ModalResult basis;
+    std::vector<std::string> labels;
+    MarchedResponse marched;
+    InducedInflow inflow;
+    double seconds = 0.0;  // the linearization after the march
+};
+
+// Puts `basis` (solved with a few more modes than the reference) into the reference blade's mode order and signs: the
+// multiblade coordinates combine the blades' i-th coordinates. Each reference mode takes the unused mode of the same
+// label, or else the one whose section motions (modeSignature) correlate best with it (at least 0.9); the sign makes
+// the signatures' dot product positive. AnalysisError if a reference mode has no counterpart.
+void alignToReference(const Mesh& mesh, ModalResult& basis, std::vector<std::string>& labels, const LinearizedBlade& reference,
+                      const Mesh& reference_mesh, const std::string& blade_name) {
+    std::vector<Eigen::VectorXd> signature;
+    for (const auto& shape : basis.shape) signature.push_back(modeSignature(mesh, shape));
+    std::vector<char> used(basis.shape.size(), 0);
+    ModalResult aligned;
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < reference.labels.size(); ++i) {
+        const Eigen::VectorXd ref = modeSignature(reference_mesh, reference.basis.shape[i]);
+        int pick = -1;
+        double best = 0.9;
+        for (std::size_t j = 0; j < labels.size() && pick < 0; ++j)
+            if (!used[j] && labels[j] == reference.labels[i]) pick = static_cast<int>(j);
+        for (std::size_t j = 0; j < labels.size() && pick < 0; ++j) {
+            if (used[j]) continue;
+            const double c = std::abs(signature[j].dot(ref)) / std::max(signature[j].norm() * ref.norm(), 1e-300);
+            if (c > best) best = c, pick = static_cast<int>(j);
+        }
+        if (pick < 0) {
+            std::string have, want;
+            for (const auto& l : labels) have += (have.empty() ? "" : ", ") + l;
+            for (const auto& l : reference.labels) want += (want.empty() ? "" : ", ") + l;
+            throw AnalysisError(fmt::format("stability: {}'s rotating modes ({}) have no counterpart of the reference blade's {} (modes {}); "
+                                            "bring the blade's properties closer to the case's or change [modal] modes",
+                                            blade_name, have, reference.labels[i], want));
+        }
+        used[pick] = 1;
+        const double sign = signature[pick].dot(ref) < 0.0 ? -1.0 : 1.0;
+        aligned.frequency_hz.push_back(basis.frequency_hz[pick]);
+        aligned.shape.push_back(sign * basis.shape[pick]);
+        if (static_cast<std::size_t>(pick) < basis.reduced_shape.size()) aligned.reduced_shape.push_back(sign * basis.reduced_shape[pick]);
+        if (static_cast<std::size_t>(pick) < basis.damping_ratio.size()) aligned.damping_ratio.push_back(basis.damping_ratio[pick]);
+        names.push_back(labels[pick]);
+    }
+    aligned.operator_solves = basis.operator_solves;
+    basis = std::move(aligned);
+    labels = std::move(names);
+}
+
+// Marches the blade's case to its periodic response and linearizes it there (rotor_system.hpp): modal matrices,
+// aerodynamic derivatives and blade-body inertia, about every azimuth sample in forward flight.
+LinearizedBlade linearizeBlade(RunContext& ctx, RotorCase& rc, const RotorControls& controls, bool forward, bool body,
+                               const std::string& message, const LinearizedBlade* reference = nullptr,
+                               const Mesh* reference_mesh = nullptr, const std::string& blade_name = "") {
+    const CaseFile& c = ctx.case_file;
+    RotorSimulation& sim = *rc.simulation;
+    LinearizedBlade out;
+    out.marched = marchToPeriodicResponse(ctx, rc, controls, forward, message);
+    const auto t0 = std::chrono::steady_clock::now();
+    ModalOptions mo;
+    mo.modes = c.modal.modes + (reference ? 4 : 0);  // candidates for the reference's modes
+    mo.shift_hz = c.modal.shift_hz;
+    const Eigen::VectorXd u_ref = sim.state().u;
+    out.basis = solveModes(*rc.system, mo, u_ref, rc.frame, true);
+    out.labels = labelModes(rc.model.mesh, out.basis.shape);
+    if (reference) alignToReference(rc.model.mesh, out.basis, out.labels, *reference, *reference_mesh, blade_name);
+    const ModalResult& basis = out.basis;
+    const double h = c.body.pivot_height_m;
+    BladeLinearization& in = out.terms;
+    const ModalMatrices s = structuralModalMatrices(*rc.system, rc.frame, u_ref, basis);
+    in.stiffness = s.stiffness;
+    in.damping = s.damping;
+    out.inflow = sim.inflow();
+    const InducedInflow& steady_inflow = out.inflow;
+    if (forward) {
+        // Structure, aerodynamics and blade-body inertia about each azimuth's state, in the basis transported there.
+        const std::vector<AzimuthState> states = std::move(out.marched.azimuths);
+        const std::vector<StructuralSample> structure = periodicStructuralSamples(*rc.system, rc.frame, basis, u_ref, states);
+        const int n_states = static_cast<int>(states.size());
+        in.aero.resize(n_states);
+        in.structure.resize(n_states);
+        if (body) in.inertia_samples.resize(n_states);
+#pragma omp parallel for schedule(dynamic, 1)
+        for (int j = 0; j < n_states; ++j) {
+            const StructuralSample& ss = structure[j];
+            in.aero[j] = bladeAeroDerivatives(*rc.system, rc.frame, *rc.airloads, steady_inflow, states[j].u, states[j].v, ss.basis,
+                                              states[j].azimuth, h, body, &ss.shape_rate);
+            in.structure[j].resize(ss.mass.rows(), 3 * ss.mass.cols());
+            in.structure[j] << ss.mass, ss.damping, ss.stiffness;
+            if (body) in.inertia_samples[j] = bladeBodyInertia(*rc.system, rc.frame, states[j].u, ss.basis, h, &ss.shape_rate, &states[j].v);
+        }
+        out.marched.azimuths = {states.front()};  // keeps the first azimuth
+    } else {
+        // Hover: the blade-frame derivatives are constant, but the hub-frame loads and the cyclic inflow
+        // states enter with cos psi, sin psi (products up to the 2nd harmonic): 12 azimuths resolve them exactly.
+        const int samples = 12;
+        in.aero.resize(samples);
+        const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(u_ref.size());
+#pragma omp parallel for schedule(dynamic, 1)
+        for (int j = 0; j < samples; ++j)
+            in.aero[j] = bladeAeroDerivatives(*rc.system, rc.frame, *rc.airloads, steady_inflow, u_ref, v0, basis, 2.0 * M_PI * j / samples,
+                                              h, false);
+    }
+    if (body) in.inertia = bladeBodyInertia(*rc.system, rc.frame, u_ref, basis, h);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+}  // namespace
+
 int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
     using clock = std::chrono::steady_clock;
     const CaseFile& c = ctx.case_file;
@@ -95,64 +213,69 @@ int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
     const double deg = M_PI / 180.0;
     RotorControls controls{t.collective_deg * deg, forward ? t.cyclic_cos_deg * deg : 0.0, forward ? t.cyclic_sin_deg * deg : 0.0};
     requirePitchJoint(c, rc, controls);
-    RotorSimulation& sim = *rc.simulation;
-    MarchedResponse marched = marchToPeriodicResponse(
-        ctx, rc, controls, forward,
-        fmt::format("stability (rotor system{}{}): periodic response by time marching (mu {:.3f}, {} free DOFs)", body ? ", gimbal body" : "",
-                    inflow_states ? ", dynamic inflow" : "", mu, rc.system->dofs().equations()));
-    const RevolutionSummary& last = marched.last;
-    const int revs = marched.revolutions;
-    ModalOptions mo;
-    mo.modes = c.modal.modes;
-    mo.shift_hz = c.modal.shift_hz;
-    const Eigen::VectorXd u_ref = sim.state().u;
-    const ModalResult basis = solveModes(*rc.system, mo, u_ref, rc.frame, true);
-    const std::vector<std::string> labels = labelModes(rc.model.mesh, basis.shape);
+    const bool own_blades = !c.blade_overlays.empty();
+    const LinearizedBlade reference = linearizeBlade(
+        ctx, rc, controls, forward, body,
+        fmt::format("stability (rotor system{}{}{}): periodic response by time marching (mu {:.3f}, {} free DOFs)", body ? ", gimbal body" : "",
+                    inflow_states ? ", dynamic inflow" : "", own_blades ? ", the case's own blade" : "", mu, rc.system->dofs().equations()));
+    const RevolutionSummary& last = reference.marched.last;
+    const int revs = reference.marched.revolutions;
+    const ModalResult& basis = reference.basis;
+    const std::vector<std::string>& labels = reference.labels;
     const int blades = rc.airloads->flight().blades;
     const double h = c.body.pivot_height_m;
-    const auto t0 = clock::now();
+    double linearization_seconds = reference.seconds;
 
     RotorSystemInput in;
     in.blades = blades;
     in.omega = rc.frame.omega;
-    const ModalMatrices s = structuralModalMatrices(*rc.system, rc.frame, u_ref, basis);
-    in.blade_stiffness = s.stiffness;
-    in.blade_damping = s.damping;
-    const InducedInflow& steady_inflow = sim.inflow();
-    if (forward) {
-        // Structure, aerodynamics and blade-body inertia about each azimuth's state, in the basis transported there.
-        const std::vector<AzimuthState> states = std::move(marched.azimuths);
-        const std::vector<StructuralSample> structure = periodicStructuralSamples(*rc.system, rc.frame, basis, u_ref, states);
-        const int n_states = static_cast<int>(states.size());
-        in.aero.resize(n_states);
-        in.structure.resize(n_states);
-        if (body) in.inertia_samples.resize(n_states);
-        in.first_azimuth = states.front().azimuth;
-#pragma omp parallel for schedule(dynamic, 1)
-        for (int j = 0; j < n_states; ++j) {
-            const StructuralSample& ss = structure[j];
-            in.aero[j] = bladeAeroDerivatives(*rc.system, rc.frame, *rc.airloads, steady_inflow, states[j].u, states[j].v, ss.basis,
-                                              states[j].azimuth, h, body, &ss.shape_rate);
-            in.structure[j].resize(ss.mass.rows(), 3 * ss.mass.cols());
-            in.structure[j] << ss.mass, ss.damping, ss.stiffness;
-            if (body) in.inertia_samples[j] = bladeBodyInertia(*rc.system, rc.frame, states[j].u, ss.basis, h, &ss.shape_rate, &states[j].v);
+    in.blade_stiffness = reference.terms.stiffness;
+    in.blade_damping = reference.terms.damping;
+    in.aero = reference.terms.aero;
+    in.structure = reference.terms.structure;
+    in.inertia_samples = reference.terms.inertia_samples;
+    in.inertia = reference.terms.inertia;
+    in.first_azimuth = forward ? reference.marched.azimuths.front().azimuth : 0.0;
+    const InducedInflow& steady_inflow = reference.inflow;
+    // Blades with their own model ([[blade]] overlays): each distinct overlay marched and linearized on its own (the
+    // inflow follows that blade's own thrust, as in a rotor of N such blades), in the reference blade's mode order.
+    nlohmann::json own_json = nlohmann::json::array();
+    if (own_blades) {
+        std::vector<std::pair<std::filesystem::path, int>> done;  // overlay -> own_blades index of its first blade
+        for (int b = 0; b < blades; ++b) {
+            const std::filesystem::path& overlay = c.blade_overlays[b];
+            const auto same = std::find_if(done.begin(), done.end(), [&](const auto& d) { return d.first == overlay; });
+            nlohmann::json bj = {{"blade", b}, {"overlay", overlay.empty() ? std::string() : overlay.string()}};
+            if (overlay.empty()) {
+                in.own_blades.push_back(reference.terms);
+                bj["thrust_n"] = last.thrust;
+            } else if (same != done.end()) {
+                in.own_blades.push_back(in.own_blades[same->second]);
+                bj["thrust_n"] = own_json[same->second]["thrust_n"];
+                bj["structural_modes"] = own_json[same->second]["structural_modes"];
+            } else {
+                RunContext blade_ctx{ctx.options, readBladeCase(c, b), ctx.start};
+                RotorCase brc = makeRotorCase(blade_ctx, true);
+                requirePitchJoint(blade_ctx.case_file, brc, controls);
+                const std::string name = fmt::format("blade {} ({})", b, overlay.filename().string());
+                const LinearizedBlade lb = linearizeBlade(blade_ctx, brc, controls, forward, body,
+                                                          fmt::format("stability: {}: periodic response by time marching ({} free DOFs)", name,
+                                                                      brc.system->dofs().equations()),
+                                                          &reference, &rc.model.mesh, name);
+                in.own_blades.push_back(lb.terms);
+                linearization_seconds += lb.seconds;
+                bj["thrust_n"] = lb.marched.last.thrust;
+                nlohmann::json modes = nlohmann::json::array();
+                for (std::size_t k = 0; k < lb.basis.frequency_hz.size(); ++k)
+                    modes.push_back({{"frequency_hz", lb.basis.frequency_hz[k]}, {"label", lb.labels[k]}});
+                bj["structural_modes"] = modes;
+                ctx.progress(fmt::format("stability: {}: thrust {:.4g} N (reference blade {:.4g} N)", name, lb.marched.last.thrust, last.thrust));
+            }
+            if (overlay.empty() || same == done.end()) done.emplace_back(overlay, b);
+            own_json.push_back(bj);
         }
-    } else {
-        // Hover: the blade-frame derivatives are constant, but the hub-frame loads and the cyclic inflow
-        // states enter with cos psi, sin psi (products up to the 2nd harmonic): 12 azimuths resolve them exactly.
-        const int samples = 12;
-        in.aero.resize(samples);
-        in.first_azimuth = 0.0;
-        const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(u_ref.size());
-#pragma omp parallel for schedule(dynamic, 1)
-        for (int j = 0; j < samples; ++j)
-            in.aero[j] = bladeAeroDerivatives(*rc.system, rc.frame, *rc.airloads, steady_inflow, u_ref, v0, basis, 2.0 * M_PI * j / samples,
-                                              h, false);
     }
-    if (body) {
-        in.inertia = bladeBodyInertia(*rc.system, rc.frame, u_ref, basis, h);
-        in.body = gimbalFromCase(c, in.inertia, blades);
-    }
+    if (body) in.body = gimbalFromCase(c, own_blades ? in.own_blades : std::vector<BladeLinearization>{reference.terms}, blades);
     const double lambda0 = steady_inflow.state[0];
     if (inflow_states) {
         in.dynamic_inflow = true;
@@ -160,18 +283,12 @@ int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
         in.inflow_mass = pp.massMatrix();
         in.inflow_matrix = pp.perturbationMatrix(mu, rc.airloads->flight().freestreamInflow(), lambda0);
     }
-    if (std::getenv("ROTOR3D_DEBUG_Y")) {
-        std::ostringstream os;
-        os << in.aero.front() << "\nstiffness\n" << in.blade_stiffness << "\ndamping\n" << in.blade_damping << "\nApp\n" << in.inflow_matrix;
-        ctx.progress(os.str());
-    }
     const nlohmann::json mistuning = addBladeMistuning(c, labels, blades, in);
-    const double linearization_seconds = std::chrono::duration<double>(clock::now() - t0).count();
     const RotorSystem sys(in);
     const bool multiblade = !forward && blades >= 3 && c.stability.hover_method != "floquet" && sys.identicalBlades();
     if (c.stability.hover_method == "multiblade" && !multiblade)
         throw InputError(c.path.string() + ": key 'stability.hover_method': \"multiblade\" needs hover, at least 3 blades and "
-                                           "identical blades (no blade_frequency_scale / blade_damping_ratio)");
+                                           "identical blades (no blade_frequency_scale / blade_damping_ratio, no [[blade]] overlays)");
     ctx.progress(fmt::format("stability: {} of the rotor system ({} blades x {} modes{}{}{}, {} states)",
                              multiblade ? "multiblade eigen-analysis"
                                         : sys.identicalBlades() ? fmt::format("Floquet analysis over 1/{} rev", blades)
@@ -207,7 +324,9 @@ int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
                               {"fixed_frame_mode", {{"frequency_hz", m.fixed_hz}, {"damping_ratio", m.fixed_damping_ratio}}},
                               {"body_fraction", m.body_fraction},
                               {"inflow_fraction", m.inflow_fraction},
-                              {"harmonic", m.harmonic}};
+                              {"harmonic", m.harmonic},
+                              {"blade", m.blade},
+                              {"blade_share", m.blade_share}};
     };
 
     nlohmann::json summary = summaryBase(ctx, rc.model, rc.system->dofs().equations());
@@ -225,10 +344,12 @@ int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
         const double f = blade_mode ? m.rotating_hz : m.fixed_hz;
         const double z = blade_mode ? m.rotating_damping_ratio : m.fixed_damping_ratio;
         list.push_back(modeJson(m));
-        md += fmt::format("| {} | {} | {} | {:.4f} | {:.5f} | {:.4f} | {:.5f} | {:.3f} |\n", m.label, m.kind, m.coordinate, f, z, m.fixed_hz,
-                          m.fixed_damping_ratio, m.body_fraction);
-        ctx.progress(fmt::format("  {:10s} {:12s} {:10.4f} Hz  damping ratio {:.5f}  (fixed frame {:.4f} Hz, {:.5f})", m.label,
-                                 m.coordinate, f, z, m.fixed_hz, m.fixed_damping_ratio));
+        // Dissimilar blades: where the mode lives.
+        const std::string where = m.blade >= 0 && m.kind == "blade" ? fmt::format(" (blade {}, {:.0f} %)", m.blade, 100.0 * m.blade_share) : "";
+        md += fmt::format("| {} | {} | {}{} | {:.4f} | {:.5f} | {:.4f} | {:.5f} | {:.3f} |\n", m.label, m.kind, m.coordinate, where, f, z,
+                          m.fixed_hz, m.fixed_damping_ratio, m.body_fraction);
+        ctx.progress(fmt::format("  {:10s} {:12s} {:10.4f} Hz  damping ratio {:.5f}  (fixed frame {:.4f} Hz, {:.5f}){}", m.label,
+                                 m.coordinate, f, z, m.fixed_hz, m.fixed_damping_ratio, where));
     }
     for (std::size_t k = 0; k < basis.frequency_hz.size(); ++k)
         structural.push_back({{"frequency_hz", basis.frequency_hz[k]}, {"label", labels[k]}});
@@ -260,13 +381,14 @@ int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
     if (body) {
         rs["gimbal"] = {{"pivot_height_m", h},
                         {"body_inertia_kgm2", {in.body.inertia[0], in.body.inertia[1]}},
-                        {"rotor_tilt_inertia_kgm2", rotorTiltInertia(in.inertia, blades)},
+                        {"rotor_tilt_inertia_kgm2", sys.tiltInertia(0) - in.body.inertia[0]},
                         {"rotor_polar_inertia_kgm2", blades * in.inertia.J(2, 2)},
                         {"stiffness_nm_per_rad", {in.body.stiffness[0], in.body.stiffness[1]}},
                         {"damping_nms_per_rad", {in.body.damping[0], in.body.damping[1]}},
                         {"blade_mass_kg", in.inertia.mass}};
     }
     if (!mistuning.is_null()) rs["dissimilar_blades"] = mistuning;
+    if (own_blades) rs["own_blades"] = own_json;
     summary["rotor_system"] = rs;
     if (with_reference) {
         nlohmann::json ref = nlohmann::json::array();

@@ -10,6 +10,7 @@
 //     beta** + D beta* + nu^2 beta = -gamma/2 K_l dl,       K_l = L^3/3 + e L^2/2,  D = gamma/8 L^3 (L + 4e/3)
 //     M_00 dl* + 4 lambda dl = dC_T = -(sigma a / 2) ((1 - e^2)/2 dl + K_l beta*)
 //   (hover: V_m = 2 lambda, Ltilde_00 = 1/2, M_00 = 128 / (75 pi)), lambda the steady uniform inflow.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -21,6 +22,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <tuple>
 
 #include "cli_run.hpp"
 
@@ -183,4 +185,104 @@ TEST(RotorSystemCli, DissimilarBladesKeepTheirOwnFlapModes) {
     std::ofstream(case_path, std::ios::app) << "\n[stability]\nblade_damping_ratio = [0.0, 0.02]\nmistuned_modes = [\"lag7\"]\n";
     status = std::system((run + " 2> out_test_dissimilar/err.txt").c_str());
     EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+// Blades with their own model ([[blade]] overlays): blade 1 of the 2-bladed Lock-number rotor in hover gets its own
+// material (density / 1.1: Lock number x 1.1) and a flap spring k at its root joint. Without fixed-frame states the
+// blades stay uncoupled, so each keeps its own flap mode, and Lock theory with the spring gives blade 1
+// nu1^2 = nu^2 + k / (I_beta1 Omega^2) and damping ratio 1.1 D / (2 nu1) (D the Lock damping of blade 0).
+TEST(RotorSystemCli, BladesWithTheirOwnMaterialAndRootSpringKeepLockTheory) {
+    const std::string dir = "out_test_own_blades";
+    std::filesystem::create_directories(dir);
+    const std::string case_path = dir + "/own.toml";
+    std::filesystem::copy_file(kData + "articulated_blade_hover.toml", case_path, std::filesystem::copy_options::overwrite_existing);
+    const double k = 20.0;  // N m / rad
+    std::ofstream(case_path, std::ios::app) << "\n[[blade]]\n\n[[blade]]\noverlay = \"lighter.toml\"\n";
+    // A new material (appended by name) used by the overlay's [mesh], and a spring merged into the base [root.flap] (free = true kept).
+    std::ofstream(dir + "/lighter.toml") << "[[material]]\nname = \"lighter\"\nkind = \"isotropic\"\nE = 7e11\nnu = 0.3\ndensity = "
+                                         << fmt::format("{:.17g}", 500.0 / 1.1) << "\n\n[mesh]\nmaterial = \"lighter\"\n\n[root.flap]\nstiffness = " << k << "\n";
+    const auto s = rotor3d::testing::runCommand("stability", case_path, dir + "/out");
+    ASSERT_EQ(s["analysis"].get<std::string>(), "floquet");
+    ASSERT_EQ(s["rotor_system"]["own_blades"].size(), 2u);
+    const nlohmann::json* flap[2] = {nullptr, nullptr};
+    for (const auto& m : s["modes"])
+        if (m["label"] == "flap1" && m["kind"] == "blade") flap[m["blade"].get<int>()] = &m;
+    ASSERT_TRUE(flap[0] && flap[1]);
+    const double I_beta1 = kMassPerLength / 1.1 * kL * kL * kL / 3.0;
+    const double nu1 = std::sqrt(nu2() + k / (I_beta1 * kOmega * kOmega));
+    const double zeta0 = flapDamping() / (2.0 * std::sqrt(nu2())), zeta1 = 1.1 * flapDamping() / (2.0 * nu1);
+    const double f0 = std::sqrt(nu2()) * 10.0 * std::sqrt(1 - zeta0 * zeta0), f1 = nu1 * 10.0 * std::sqrt(1 - zeta1 * zeta1);
+    const double z[2] = {(*flap[0])["damping_ratio"].get<double>(), (*flap[1])["damping_ratio"].get<double>()};
+    const double f[2] = {(*flap[0])["frequency_hz"].get<double>(), (*flap[1])["frequency_hz"].get<double>()};
+    std::printf("blade 0 flap %.4f Hz zeta %.5f (Lock %.4f, %.5f); blade 1 %.4f Hz zeta %.5f (%.4f, %.5f)\n", f[0], z[0], f0, zeta0, f[1], z[1],
+                f1, zeta1);
+    // The shaft-fixed tolerances of the Lock tests (2 % zeta, 1 % frequency) ...
+    EXPECT_NEAR(z[0] / zeta0, 1.0, 0.02);
+    EXPECT_NEAR(z[1] / zeta1, 1.0, 0.02);
+    EXPECT_NEAR(f[0] / f0, 1.0, 0.01);
+    EXPECT_NEAR(f[1] / f1, 1.0, 0.01);
+    // ... and blade 1 against blade 0, where the mesh's common discretization error cancels: the spring and the
+    // Lock number change frequency and damping by 1.3 % and 9 %, resolved to 0.2 %.
+    EXPECT_NEAR((z[1] / z[0]) / (zeta1 / zeta0), 1.0, 0.002);
+    EXPECT_NEAR((f[1] / f[0]) / (f1 / f0), 1.0, 0.002);
+    EXPECT_GT((*flap[1])["blade_share"].get<double>(), 0.99);
+    // Blade 1's own rotating modes are reported with its overlay.
+    EXPECT_EQ(s["rotor_system"]["own_blades"][1]["overlay"].get<std::string>(), (std::filesystem::path(dir) / "lighter.toml").string());
+}
+
+// A [[blade]] overlay that restates the case's own blade gives the identical-blade rotor: the gimballed 3-bladed
+// rotor's modes from the Floquet analysis of the (formally dissimilar) rotor over one revolution equal those of the
+// multiblade eigen-analysis (the same linearization; the Floquet tolerance 1e-8 per step bounds the difference).
+TEST(RotorSystemCli, OwnBladesEqualToTheCaseGiveTheIdenticalRotor) {
+    const std::string dir = "out_test_own_same";
+    std::filesystem::create_directories(dir);
+    const auto identical = rotor3d::testing::runCommand("stability", kData + "articulated_blade_gimbal.toml", dir + "/identical");
+    const std::string case_path = dir + "/same.toml";
+    std::filesystem::copy_file(kData + "articulated_blade_gimbal.toml", case_path, std::filesystem::copy_options::overwrite_existing);
+    std::ofstream(case_path, std::ios::app) << "\n[[blade]]\n\n[[blade]]\noverlay = \"restated.toml\"\n\n[[blade]]\n";
+    std::ofstream(dir + "/restated.toml") << "[[material]]\nname = \"light_stiff\"\ndensity = 500.0\n";
+    const auto own = rotor3d::testing::runCommand("stability", case_path, dir + "/own");
+    ASSERT_EQ(identical["analysis"].get<std::string>(), "multiblade_eigen");
+    ASSERT_EQ(own["analysis"].get<std::string>(), "floquet");
+    ASSERT_EQ(own["modes"].size(), identical["modes"].size());
+    for (std::size_t i = 0; i < own["modes"].size(); ++i) {
+        const auto &a = own["modes"][i], &b = identical["modes"][i];
+        EXPECT_EQ(a["label"], b["label"]) << i;
+        EXPECT_EQ(a["coordinate"], b["coordinate"]) << i;
+        EXPECT_NEAR(a["frequency_hz"].get<double>(), b["frequency_hz"].get<double>(), 1e-6 * b["frequency_hz"].get<double>()) << i;
+        EXPECT_NEAR(a["damping_ratio"].get<double>(), b["damping_ratio"].get<double>(), 1e-6) << i;
+    }
+    EXPECT_NEAR(own["rotor_system"]["gimbal"]["rotor_tilt_inertia_kgm2"].get<double>(),
+                identical["rotor_system"]["gimbal"]["rotor_tilt_inertia_kgm2"].get<double>(), 1e-12);
+}
+
+// Bad [[blade]] input: exit 2 and a message naming the file, line and key.
+TEST(RotorSystemCli, BadBladeOverlaysAreInputErrors) {
+    const std::string dir = "out_test_own_bad";
+    std::filesystem::create_directories(dir);
+    auto run = [&](const std::string& blades, const std::string& overlay_text) {
+        const std::string case_path = dir + "/case.toml";
+        std::filesystem::copy_file(kData + "articulated_blade_gimbal.toml", case_path, std::filesystem::copy_options::overwrite_existing);
+        std::ofstream(case_path, std::ios::app) << "\n" << blades;
+        std::ofstream(dir + "/overlay.toml") << overlay_text;
+        const std::string cmd = std::string(ROTOR3D_BINARY) + " stability " + case_path + " --quiet --threads 1 --out " + dir + "/o 2> " + dir + "/err.txt";
+        const int status = std::system(cmd.c_str());
+        std::ifstream err(dir + "/err.txt");
+        std::stringstream ss;
+        ss << err.rdbuf();
+        return std::make_pair(WEXITSTATUS(status), ss.str());
+    };
+    const std::string three = "[[blade]]\n[[blade]]\noverlay = \"overlay.toml\"\n[[blade]]\n";
+    auto [code, msg] = run(three, "[aero]\nblades = 3\n");  // not a blade property
+    EXPECT_EQ(code, 2);
+    EXPECT_NE(msg.find("overlay.toml:1: key 'aero'"), std::string::npos) << msg;
+    std::tie(code, msg) = run(three, "[[material]]\nname = \"light_stiff\"\n\ndensity = -5.0\n");  // the overlay's own line
+    EXPECT_EQ(code, 2);
+    EXPECT_NE(msg.find("overlay.toml:4: key 'material[0].density'"), std::string::npos) << msg;
+    std::tie(code, msg) = run("[[blade]]\n[[blade]]\n", "");  // 2 tables for 3 blades
+    EXPECT_EQ(code, 2);
+    EXPECT_NE(msg.find("key 'blade': 2 [[blade]] tables for 3 blades"), std::string::npos) << msg;
+    std::tie(code, msg) = run("[[blade]]\n[[blade]]\noverlay = \"missing.toml\"\n[[blade]]\n", "");
+    EXPECT_EQ(code, 2);
+    EXPECT_NE(msg.find("key 'blade[1].overlay': file not found"), std::string::npos) << msg;
 }

@@ -277,11 +277,18 @@ struct CaseFile {
     ShakeSection shake;
     std::vector<RigidBodySpec> rigid_bodies;
     std::vector<PointMassSpec> point_masses;
+    // [[blade]]: one entry per blade of a rotor whose blades differ; each blade's overlay file (empty path: the
+    // case's own blade). Empty: identical blades. readBladeCase gives blade b's case.
+    std::vector<std::filesystem::path> blade_overlays;
 
     int materialIndex(const std::string& material_name) const;  // -1 if absent
 };
 
 // Throws InputError "FILE:LINE: key 'table.key': what is wrong; accepted: ..." on bad input.
 CaseFile readCaseFile(const std::filesystem::path& path);
+// Blade b's own case: the case file with blade b's [[blade]] overlay merged on top (tables key by key, arrays of
+// tables whose entries all have a `name` entry by entry, anything else replaced). An overlay may only hold the
+// blade's structure: [[material]], [mesh], [root], [[point_mass]], [[rigid_body]]. Without an overlay: the case.
+CaseFile readBladeCase(const CaseFile& c, int blade);
 
 }  // namespace rotor3d

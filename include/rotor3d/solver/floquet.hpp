@@ -42,6 +42,9 @@ struct FloquetOptions {
     // eigenvectors of S^-1 Phi(T/N) move every blade); without it, give every blade's rows (an
     // eigenvector of a repeated multiplier may leave some blades at rest).
     std::vector<int> identification_rows;
+    // Weights of those rows' energies (empty = 1): states of unequal scale, e.g. a body whose coordinates carry the
+    // energy of one blade, identified together with all N blades' rows (weight N).
+    std::vector<double> identification_weights;
     // Skip the eigenvector re-integration and harmonic identification (principal frequencies only).
     bool identify = true;
     int threads = 0;  // OpenMP threads for the column blocks; 0 = the default

@@ -38,6 +38,11 @@ std::vector<std::vector<int>> labelSections(const Mesh& mesh);
 std::string modeFamily(const Mesh& mesh, const Eigen::VectorXd& shape_full);
 std::string modeFamily(const Mesh& mesh, const std::vector<std::vector<int>>& sections, const Eigen::VectorXd& shape_full);
 
+// The rigid motions of the label sections (translation, twist x gyration radius; 4 per station): a mesh-independent
+// fingerprint of a mode. Two blades' modes of one family point the same way when their signatures' dot product is
+// positive (dissimilar blades' bases are sign-aligned with it).
+Eigen::VectorXd modeSignature(const Mesh& mesh, const Eigen::VectorXd& shape_full);
+
 // Labels with order numbers (flap1, lag1, flap2, ...) for modes given in frequency order.
 std::vector<std::string> labelModes(const Mesh& mesh, const std::vector<Eigen::VectorXd>& shapes);
 

@@ -77,6 +77,17 @@ Eigen::MatrixXd bladeAeroDerivatives(const StructuralSystem& system, const Rotat
                                      const ModalResult& basis, double psi, double pivot_height, bool tilt,
                                      const std::vector<Eigen::VectorXd>* shape_rate = nullptr);  // moving basis: q phi moves at q phi'
 
+// One blade's own linearization: a blade with its own mesh, materials or root joint ([[blade]] overlay in the case)
+// has its own modal matrices, periodic structure, blade-body inertia and aerodynamic derivatives, in its own modal
+// basis of the same size and mode order as the reference blade's (the fields of RotorSystemInput, for this blade).
+struct BladeLinearization {
+    Eigen::MatrixXd stiffness, damping;             // m x m
+    std::vector<Eigen::MatrixXd> structure;         // forward flight: [M C K] per azimuth sample (or empty)
+    std::vector<BladeBodyInertia> inertia_samples;  // forward flight with the body
+    BladeBodyInertia inertia;                       // with the body
+    std::vector<Eigen::MatrixXd> aero;              // bladeAeroDerivatives per azimuth sample (same azimuths)
+};
+
 struct RotorSystemInput {
     int blades = 1;
     double omega = 0.0;
@@ -92,6 +103,10 @@ struct RotorSystemInput {
     // empty = identical blades. Dissimilar blades break the blade symmetry: Floquet integrates a whole
     // revolution and hover has no constant-coefficient multiblade form.
     std::vector<Eigen::MatrixXd> stiffness_change, damping_change;
+    // Blades with their own model: one entry per blade (all N) replacing the reference blade's fields above
+    // (blade_stiffness, blade_damping, structure, inertia_samples, inertia, aero), which are then unused;
+    // stiffness_change / damping_change still add on top. Empty: every blade is the reference blade.
+    std::vector<BladeLinearization> own_blades;
     GimbalBody body;
     BladeBodyInertia inertia;  // used with the body
     // Aerodynamic samples (bladeAeroDerivatives) at equally spaced azimuths over one revolution starting at
@@ -119,7 +134,7 @@ public:
     int bodyRow(int axis) const { return input_.blades * m_ + axis; }  // abar_axis
     int inflowRow(int k) const { return 2 * second_order_ + k; }
     double bodyScale(int axis) const { return scale_[axis]; }
-    double tiltInertia(int axis) const;  // body + rigid rotor
+    double tiltInertia(int axis) const;  // body + rigid rotor (the sum over the blades' own inertias)
     double period() const { return 2.0 * M_PI / input_.omega; }
     void evaluate(double t, Eigen::MatrixXd& A) const;  // thread-safe
     // (S x)[i] = x[shift[i]]: blade b takes blade b + 1's states, body and inflow states map to themselves.
@@ -132,7 +147,14 @@ private:
     RotorSystemInput input_;
     int m_ = 0, body_ = 0, inflow_ = 0, second_order_ = 0;
     Eigen::Vector2d scale_ = Eigen::Vector2d::Ones();
-    PeriodicMatrixInterpolant aero_, structure_;  // structure_: [M C K A B F; J], (m + 3) x (3 m + 6)
+    // Per distinct blade model (one for identical blades): its constant matrices and periodic interpolants.
+    struct BladeTerms {
+        Eigen::MatrixXd stiffness, damping;
+        BladeBodyInertia inertia;
+        PeriodicMatrixInterpolant aero, structure;  // structure: [M C K A B F; J], (m + 3) x (3 m + 6)
+    };
+    std::vector<BladeTerms> terms_;
+    std::vector<int> blade_terms_;  // blade -> terms_ index
     bool has_aero_ = false, has_structure_ = false;
     bool dissimilar_ = false;
 };
@@ -141,7 +163,8 @@ private:
 struct RotorSystemMode {
     std::string kind;        // "blade", "body" or "inflow"
     std::string label;       // blade: the basis label (lag1, flap1, ...); body: body_roll / body_pitch; inflow
-    std::string coordinate;  // blade: collective | regressing | progressing | differential | cyclic<n>_...; body/inflow: ""
+    std::string coordinate;  // blade: collective | regressing | progressing | differential | cyclic<n>_... | blade (dissimilar
+                             // blades: > 90 % on one blade, fixed frame = rotating frame); body/inflow: ""
     int basis_mode = -1;
     double decay_rate = 0.0;                                  // Re s, 1/s
     double fixed_hz = 0.0, fixed_damping_ratio = 0.0;         // fixed frame
@@ -149,6 +172,8 @@ struct RotorSystemMode {
     double body_fraction = 0.0;    // share of the body in the eigenvector's displacement energy
     double inflow_fraction = 0.0;  // |lambda part| / |eigenvector| (unit-norm state vector)
     int harmonic = 0;              // Floquet: identified harmonic
+    int blade = -1;                // dissimilar blades: the blade with the largest share of the blade motion (-1: identical)
+    double blade_share = 0.0;      // that blade's share of the blade displacement energy
 };
 
 struct RotorSystemResult {
