@@ -97,42 +97,48 @@ struct LinearizedBlade {
 };
 
 // Puts `basis` (solved with a few more modes than the reference) into the reference blade's mode order and signs: the
-// multiblade coordinates combine the blades' i-th coordinates. Each reference mode takes the unused mode of the same
-// label, or else the one whose section motions (modeSignature) correlate best with it (at least 0.9); the sign makes
-// the signatures' dot product positive. AnalysisError if a reference mode has no counterpart.
+// multiblade coordinates combine the blades' i-th coordinates. Modes are paired by the correlation of their section
+// motions (modeSignature; |cos|, a mesh-independent MAC), best pairs first, at least 0.8 (labels can swap between
+// coupled flap-lag modes of blades that differ); the sign makes the signatures' dot product positive. AnalysisError if
+// a reference mode has no counterpart.
 void alignToReference(const Mesh& mesh, ModalResult& basis, std::vector<std::string>& labels, const LinearizedBlade& reference,
                       const Mesh& reference_mesh, const std::string& blade_name) {
-    std::vector<Eigen::VectorXd> signature;
-    for (const auto& shape : basis.shape) signature.push_back(modeSignature(mesh, shape));
-    std::vector<char> used(basis.shape.size(), 0);
+    const std::size_t n_ref = reference.labels.size(), n = basis.shape.size();
+    std::vector<Eigen::VectorXd> mine, theirs;
+    for (const auto& shape : basis.shape) mine.push_back(modeSignature(mesh, shape));
+    for (const auto& shape : reference.basis.shape) theirs.push_back(modeSignature(reference_mesh, shape));
+    Eigen::MatrixXd correlation(n_ref, n);
+    for (std::size_t i = 0; i < n_ref; ++i)
+        for (std::size_t j = 0; j < n; ++j)
+            correlation(i, j) = std::abs(theirs[i].dot(mine[j])) / std::max(theirs[i].norm() * mine[j].norm(), 1e-300);
+    std::vector<int> pick(n_ref, -1);
+    Eigen::MatrixXd open = correlation;
+    for (std::size_t k = 0; k < n_ref; ++k) {
+        Eigen::Index i = 0, j = 0;
+        if (open.maxCoeff(&i, &j) < 0.8) break;
+        pick[i] = static_cast<int>(j);
+        open.row(i).setConstant(-1.0);
+        open.col(j).setConstant(-1.0);
+    }
+    for (std::size_t i = 0; i < n_ref; ++i)
+        if (pick[i] < 0) {
+            std::string have;
+            for (std::size_t j = 0; j < n; ++j) have += fmt::format("{}{} {:.1f} Hz", j ? ", " : "", labels[j], basis.frequency_hz[j]);
+            throw AnalysisError(fmt::format("stability: {}'s rotating modes ({}) have no counterpart of the reference blade's {} at {:.1f} Hz "
+                                            "(best section-motion correlation {:.2f} < 0.8); bring the blade's properties closer to the "
+                                            "case's or change [modal] modes",
+                                            blade_name, have, reference.labels[i], reference.basis.frequency_hz[i], correlation.row(i).maxCoeff()));
+        }
     ModalResult aligned;
     std::vector<std::string> names;
-    for (std::size_t i = 0; i < reference.labels.size(); ++i) {
-        const Eigen::VectorXd ref = modeSignature(reference_mesh, reference.basis.shape[i]);
-        int pick = -1;
-        double best = 0.9;
-        for (std::size_t j = 0; j < labels.size() && pick < 0; ++j)
-            if (!used[j] && labels[j] == reference.labels[i]) pick = static_cast<int>(j);
-        for (std::size_t j = 0; j < labels.size() && pick < 0; ++j) {
-            if (used[j]) continue;
-            const double c = std::abs(signature[j].dot(ref)) / std::max(signature[j].norm() * ref.norm(), 1e-300);
-            if (c > best) best = c, pick = static_cast<int>(j);
-        }
-        if (pick < 0) {
-            std::string have, want;
-            for (const auto& l : labels) have += (have.empty() ? "" : ", ") + l;
-            for (const auto& l : reference.labels) want += (want.empty() ? "" : ", ") + l;
-            throw AnalysisError(fmt::format("stability: {}'s rotating modes ({}) have no counterpart of the reference blade's {} (modes {}); "
-                                            "bring the blade's properties closer to the case's or change [modal] modes",
-                                            blade_name, have, reference.labels[i], want));
-        }
-        used[pick] = 1;
-        const double sign = signature[pick].dot(ref) < 0.0 ? -1.0 : 1.0;
-        aligned.frequency_hz.push_back(basis.frequency_hz[pick]);
-        aligned.shape.push_back(sign * basis.shape[pick]);
-        if (static_cast<std::size_t>(pick) < basis.reduced_shape.size()) aligned.reduced_shape.push_back(sign * basis.reduced_shape[pick]);
-        if (static_cast<std::size_t>(pick) < basis.damping_ratio.size()) aligned.damping_ratio.push_back(basis.damping_ratio[pick]);
-        names.push_back(labels[pick]);
+    for (std::size_t i = 0; i < n_ref; ++i) {
+        const int j = pick[i];
+        const double sign = mine[j].dot(theirs[i]) < 0.0 ? -1.0 : 1.0;
+        aligned.frequency_hz.push_back(basis.frequency_hz[j]);
+        aligned.shape.push_back(sign * basis.shape[j]);
+        if (static_cast<std::size_t>(j) < basis.reduced_shape.size()) aligned.reduced_shape.push_back(sign * basis.reduced_shape[j]);
+        if (static_cast<std::size_t>(j) < basis.damping_ratio.size()) aligned.damping_ratio.push_back(basis.damping_ratio[j]);
+        names.push_back(labels[j]);
     }
     aligned.operator_solves = basis.operator_solves;
     basis = std::move(aligned);

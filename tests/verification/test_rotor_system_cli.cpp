@@ -286,3 +286,43 @@ TEST(RotorSystemCli, BadBladeOverlaysAreInputErrors) {
     EXPECT_EQ(code, 2);
     EXPECT_NE(msg.find("key 'blade[1].overlay': file not found"), std::string::npos) << msg;
 }
+
+// Forward flight (mu = 0.2, no inflow) with blades of their own: uncoupled, each blade's Floquet modes of the rotor
+// system (marched and linearized per blade about every azimuth) must be those of the isolated-blade forward-flight
+// Floquet analysis (a separate implementation: forwardFlightAeroelasticModes) of a case holding that blade alone.
+// Blade 1: density / 1.1 and a 20 N m/rad flap spring, by overlay in the rotor and written into its own case.
+TEST(RotorSystemCli, OwnBladesInForwardFlightMatchTheirIsolatedBladeFloquet) {
+    const std::string dir = "out_test_own_forward";
+    std::filesystem::create_directories(dir);
+    std::ifstream in(kData + "articulated_blade_hover.toml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    auto replaced = [](std::string text, const std::string& from, const std::string& to) {
+        const auto at = text.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return at == std::string::npos ? text : text.replace(at, from.size(), to);
+    };
+    const std::string forward = replaced(ss.str(), "inflow = \"none\"", fmt::format("inflow = \"none\"\nforward_speed = {:.17g}", 0.2 * kOmega * kR));
+    const std::string density = fmt::format("{:.17g}", 500.0 / 1.1);
+    std::ofstream(dir + "/blade0.toml") << forward;
+    std::ofstream(dir + "/blade1.toml") << replaced(replaced(forward, "density = 500.0", "density = " + density), "free = true",
+                                                    "free = true\nstiffness = 20.0");
+    std::ofstream(dir + "/rotor.toml") << forward << "\n[[blade]]\n\n[[blade]]\noverlay = \"lighter.toml\"\n";
+    std::ofstream(dir + "/lighter.toml") << "[[material]]\nname = \"light_stiff\"\ndensity = " << density << "\n\n[root.flap]\nstiffness = 20.0\n";
+    const auto rotor = rotor3d::testing::runCommand("stability", dir + "/rotor.toml", dir + "/o_rotor");
+    for (int b = 0; b < 2; ++b) {
+        const auto alone = rotor3d::testing::runCommand("stability", dir + "/blade" + std::to_string(b) + ".toml", dir + "/o_" + std::to_string(b));
+        const nlohmann::json *mine = nullptr, *reference = nullptr;
+        for (const auto& m : rotor["modes"])
+            if (m["label"] == "flap1" && m["blade"] == b) mine = &m;
+        for (const auto& m : alone["modes"])
+            if (m["label"] == "flap1") reference = &m;
+        ASSERT_TRUE(mine && reference) << b;
+        std::printf("blade %d flap1: rotor system %.6f Hz zeta %.6f, isolated blade %.6f Hz zeta %.6f\n", b, (*mine)["frequency_hz"].get<double>(),
+                    (*mine)["damping_ratio"].get<double>(), (*reference)["frequency_hz"].get<double>(), (*reference)["damping_ratio"].get<double>());
+        // The session-8 forward-flight peer tolerances of the isolated-blade path (2.5e-4 relative frequency); damping
+        // 1e-3 (the decay rate tolerance 0.02 1/s of those tests is 2.5e-4 in damping ratio at 10.7 Hz: 4x margin).
+        EXPECT_NEAR((*mine)["frequency_hz"].get<double>() / (*reference)["frequency_hz"].get<double>(), 1.0, 2.5e-4) << b;
+        EXPECT_NEAR((*mine)["damping_ratio"].get<double>(), (*reference)["damping_ratio"].get<double>(), 1e-3) << b;
+    }
+}
