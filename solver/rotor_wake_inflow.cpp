@@ -29,7 +29,10 @@ void RotorWakeInflow::record(double psi, const std::vector<StationLoad>& station
             radius_.push_back(s.radius);
             width_.push_back(s.width);
         }
-        tip_chord_ = stations.back().chord;
+        // The vortex's chord (FreeWakeSettings::core_chord): the mean chord (area / span of the stations), or the tip's.
+        double area = 0.0, span = 0.0;
+        for (const StationLoad& s : stations) area += s.chord * s.width, span += s.width;
+        tip_chord_ = settings_.core_chord == "tip" ? stations.back().chord : area / span;
     }
     const int k = static_cast<int>(std::lround(psi / (2.0 * M_PI) * steps_)) % steps_;
     std::vector<double>& gamma = circulation_[(k + steps_) % steps_];

@@ -627,7 +627,8 @@ void readWake(const toml::table& t, const std::string& file, WakeSection& w) {
     w.tip_vortex_fraction = r.number("tip_vortex_fraction", w.tip_vortex_fraction, 0.0, 1.5, true, "of max bound circulation");
     w.release_radius_ratio = r.number("release_radius_ratio", w.release_radius_ratio, 0.0, 0.99, false, "r/R");
     w.root_vortex = r.boolean("root_vortex", w.root_vortex);
-    w.core_radius_over_chord = r.number("core_radius_over_chord", w.core_radius_over_chord, 0.0, 10.0, true, "r_c0 / tip chord");
+    w.core_radius_over_chord = r.number("core_radius_over_chord", w.core_radius_over_chord, 0.0, 10.0, true, "r_c0 / chord (core_chord)");
+    w.core_chord = r.string("core_chord", w.core_chord, {"mean", "tip"});
     w.core_growth = r.boolean("core_growth", w.core_growth);
     w.lamb_oseen_constant = r.number("lamb_oseen_constant", w.lamb_oseen_constant, 0.0, 100.0, true, "a (seed 002 eq. 2)");
     w.turbulent_viscosity_ratio =

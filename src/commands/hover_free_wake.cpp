@@ -74,7 +74,10 @@ nlohmann::json hoverFreeWake(RunContext& ctx, const Model& model) {
     upper.radius = R;
     upper.rotational_speed = omega;
     upper.panel_edges = edges;
-    upper.tip_chord = interpolateClamped(c.aero.r_over_R, c.aero.chord_over_R, 1.0) * R;
+    // The vortex's chord ([wake] core_chord): the mean chord (area / span of the lifting-line panels) or the tip's.
+    double area = 0.0;
+    for (int j = 0; j < w.panels; ++j) area += blade.chord[j] * (edges[j + 1] - edges[j]);
+    upper.tip_chord = w.core_chord == "tip" ? interpolateClamped(c.aero.r_over_R, c.aero.chord_over_R, 1.0) * R : area / (edges.back() - edges.front());
     std::vector<aero::FreeWakeRotor> rotors{upper};
     if (c.coaxial.given) {
         aero::FreeWakeRotor lower = upper;

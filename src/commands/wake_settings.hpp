@@ -15,6 +15,7 @@ inline aero::FreeWakeSettings freeWakeSettings(const WakeSection& w) {
     settings.release_radius_ratio = w.release_radius_ratio;
     settings.root_vortex = w.root_vortex;
     settings.initial_core_radius_over_chord = w.core_radius_over_chord;
+    settings.core_chord = w.core_chord;
     settings.core_growth = w.core_growth;
     settings.lamb_oseen_constant = w.lamb_oseen_constant;
     settings.turbulent_viscosity_ratio = w.turbulent_viscosity_ratio;

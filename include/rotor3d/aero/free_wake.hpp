@@ -76,7 +76,7 @@ struct FreeWakeRotor {
     // Radii of the bound-vortex panel edges, root to tip [m] (N + 1, increasing); the tip vortex is
     // released at the last edge, the root vortex at the first.
     std::vector<double> panel_edges;
-    double tip_chord = 0;        // chord at the tip [m]: core radius r_c0 and Reynolds number
+    double tip_chord = 0;        // the vortex's chord c [m] of r_c0 = ratio c and the Reynolds number (see core_chord)
 };
 
 struct FreeWakeFlight {
@@ -107,7 +107,12 @@ struct FreeWakeSettings {
     // sheet_turns of wake age, then dropped. Excludes root_vortex (the first band holds the root edge).
     int inboard_trailers = 0;
     double sheet_turns = 1;
-    double initial_core_radius_over_chord = 0.1;  // r_c0 / c_tip
+    double initial_core_radius_over_chord = 0.1;  // r_c0 / c
+    // Which chord the callers building FreeWakeRotor::tip_chord take as c: "mean" (blade area / span of the lifting
+    // line; seed 002 writes eq. 2 with "the chord" and gives a mean chord c_bar) or "tip" (the chord at the tip). Equal
+    // for a rectangular blade; for the pointed Mars blade (tip chord 7.4 mm, mean about 75 mm) the tip chord gives a
+    // 0.7 mm core.
+    std::string core_chord = "mean";
     bool core_growth = true;               // seed 002 eq. 2; off: r_c = r_c0 at every age
     double lamb_oseen_constant = 1.25643;  // a
     double turbulent_viscosity_ratio = 16; // delta

@@ -127,6 +127,7 @@ struct WakeSection {
     double tip_vortex_fraction = 0.8, release_radius_ratio = 0.5;
     bool root_vortex = false;
     double core_radius_over_chord = 0.1;
+    std::string core_chord = "mean";      // mean | tip: the chord of r_c0 and the core-growth Reynolds number
     bool core_growth = true;
     double lamb_oseen_constant = 1.25643, turbulent_viscosity_ratio = 16.0;
     double dynamic_viscosity = 1.81e-5;   // Pa s
