@@ -93,7 +93,8 @@ struct LinearizedBlade {
     std::vector<std::string> labels;
     MarchedResponse marched;
     InducedInflow inflow;
-    double seconds = 0.0;  // the linearization after the march
+    double first_azimuth = 0.0;  // of the forward-flight samples
+    double seconds = 0.0;        // the linearization after the march
 };
 
 // Puts `basis` (solved with a few more modes than the reference) into the reference blade's mode order and signs: the
@@ -187,7 +188,7 @@ LinearizedBlade linearizeBlade(RunContext& ctx, RotorCase& rc, const RotorContro
             in.structure[j] << ss.mass, ss.damping, ss.stiffness;
             if (body) in.inertia_samples[j] = bladeBodyInertia(*rc.system, rc.frame, states[j].u, ss.basis, h, &ss.shape_rate, &states[j].v);
         }
-        out.marched.azimuths = {states.front()};  // keeps the first azimuth
+        out.first_azimuth = states.front().azimuth;
     } else {
         // Hover: the blade-frame derivatives are constant, but the hub-frame loads and the cyclic inflow
         // states enter with cos psi, sin psi (products up to the 2nd harmonic): 12 azimuths resolve them exactly.
@@ -241,7 +242,7 @@ int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
     in.structure = reference.terms.structure;
     in.inertia_samples = reference.terms.inertia_samples;
     in.inertia = reference.terms.inertia;
-    in.first_azimuth = forward ? reference.marched.azimuths.front().azimuth : 0.0;
+    in.first_azimuth = reference.first_azimuth;
     const InducedInflow& steady_inflow = reference.inflow;
     // Blades with their own model ([[blade]] overlays): each distinct overlay marched and linearized on its own (the
     // inflow follows that blade's own thrust, as in a rotor of N such blades), in the reference blade's mode order.
@@ -268,6 +269,9 @@ int runRotorSystemStability(RunContext& ctx, RotorCase& rc) {
                                                           fmt::format("stability: {}: periodic response by time marching ({} free DOFs)", name,
                                                                       brc.system->dofs().equations()),
                                                           &reference, &rc.model.mesh, name);
+                if (std::abs(lb.first_azimuth - reference.first_azimuth) > 1e-9 || lb.terms.aero.size() != reference.terms.aero.size())
+                    throw AnalysisError(fmt::format("stability: {}'s periodic response is sampled at other azimuths than the reference "
+                                                    "blade's (a step cut in its march); the rotor system needs one azimuth grid", name));
                 in.own_blades.push_back(lb.terms);
                 linearization_seconds += lb.seconds;
                 bj["thrust_n"] = lb.marched.last.thrust;
