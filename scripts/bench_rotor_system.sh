@@ -8,6 +8,9 @@
 #   rotor4-rk4        isolated blades, RK4 ([stability] floquet_integrator = "rk4")
 #   coupled           gimbal + Pitt-Peters, Magnus
 #   coupled-rk4-1e-4  gimbal + Pitt-Peters, RK4 with floquet_tolerance 1e-4 (RK4 at 1e-6 does not finish in 22 min)
+#   dissimilar        gimbal + Pitt-Peters with blades of their own model ([[blade]] overlays: blades 1 and 3 with a
+#                     5 % lighter and a 5 % stiffer material): three distinct blades marched and linearized, the
+#                     Floquet analysis over a whole revolution (no blade symmetry), Magnus
 # Each run prints the steps, times, Liouville check and, for every RK4 variant, the largest difference of its modes
 # from the Magnus variant of the same run (relative to |eta|) and the number of label / coordinate mismatches.
 # Usage: [ROTOR3D_BIN=path/to/rotor3d] [VARIANTS="rotor4 coupled"] [RK4_COUPLED_RUNS=1] scripts/bench_rotor_system.sh [runs]
@@ -34,6 +37,9 @@ pivot_height_m = 0.3
 dynamic_inflow = true
 TOML
 { cat "$work/rotor4.toml"; printf '[stability]\nfloquet_integrator = "rk4"\n'; } > "$work/rotor4-rk4.toml"
+{ cat "$work/coupled.toml"; printf '[[blade]]\n[[blade]]\noverlay = "lighter.toml"\n[[blade]]\n[[blade]]\noverlay = "stiffer.toml"\n'; } > "$work/dissimilar.toml"
+printf '[[material]]\nname = "alu"\ndensity = 2565.0\n' > "$work/lighter.toml"
+printf '[[material]]\nname = "alu"\nE = 73.5e9\n' > "$work/stiffer.toml"
 sed 's/^dynamic_inflow = true/dynamic_inflow = true\nfloquet_tolerance = 1e-4\nfloquet_integrator = "rk4"/' "$work/coupled.toml" > "$work/coupled-rk4-1e-4.toml"
 for i in $(seq "$runs"); do
   for variant in $variants; do
