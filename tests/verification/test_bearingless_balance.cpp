@@ -1,0 +1,132 @@
+// The mass-balanced blade of the two-path ITR rotor (seed 000; scripts/bearingless_balance.py): the generated
+// cases' mesh + [[point_mass]] entries, lumped on the nearest nodes by rotor3d, must give every blade node plane
+// the unbalanced box's mass, Table 4's radius of gyration k_m about its CG and its CG at the quarter chord
+// (the box alone: mid-chord). Measured from the nodal mass matrix (row sums: exact first moments, and exact second
+// moments on the rectangular 27-node sections, Simpson's rule).
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "rotor3d/io/case_file.hpp"
+#include "rotor3d/io/model.hpp"
+
+using namespace rotor3d;
+
+namespace {
+const std::string kDir = std::string(ROTOR3D_SOURCE_DIR) + "/examples/bearingless_itr/";
+
+struct Plane {
+    double mass = 0, cg_from_le = 0, chord = 0;
+    double k_m = 0;       // polar radius of gyration about the plane's CG
+    double k_m_axis = 0;  // about the pitch axis (the section centre)
+};
+
+// Per blade node plane (mesh.node_station; the clevis/blade junction plane left out: it carries clevis mass).
+std::map<int, Plane> bladePlanes(const std::string& file) {
+    const Model model = buildModel(readCaseFile(file));
+    const auto system = makeStructuralSystem(model);
+    const Eigen::SparseMatrix<double> M = system->nodalMassMatrix();
+    const Mesh& mesh = model.mesh;
+    Eigen::VectorXd lumped = Eigen::VectorXd::Zero(M.rows());
+    for (int k = 0; k < M.outerSize(); ++k)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(M, k); it; ++it) lumped[it.row()] += it.value();
+    const int blade = 3, clevis = 2;
+    EXPECT_EQ(mesh.region_names.at(blade), "blade");
+    EXPECT_EQ(mesh.region_names.at(clevis), "clevis");
+    std::set<int> blade_stations, clevis_stations;
+    for (std::size_t e = 0; e < mesh.elements.size(); ++e)
+        for (int n : mesh.elements[e]) {
+            if (mesh.element_region[e] == blade) blade_stations.insert(mesh.node_station.at(n));
+            if (mesh.element_region[e] == clevis) clevis_stations.insert(mesh.node_station.at(n));
+        }
+    std::map<int, std::vector<int>> nodes;
+    for (std::size_t n = 0; n < mesh.node_station.size(); ++n)
+        if (blade_stations.count(mesh.node_station[n]) && !clevis_stations.count(mesh.node_station[n]))
+            nodes[mesh.node_station[n]].push_back(static_cast<int>(n));
+    std::map<int, Plane> planes;
+    for (const auto& [station, list] : nodes) {
+        // Geometry from the nodes: centre (on the pitch axis), chord direction (largest extent, toward +Y = the
+        // leading edge) and span direction (the plane's normal).
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+        for (int n : list) centre += mesh.nodes[n];
+        centre /= static_cast<double>(list.size());
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        for (int n : list) cov += (mesh.nodes[n] - centre) * (mesh.nodes[n] - centre).transpose();
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+        Eigen::Vector3d chord_dir = es.eigenvectors().col(2), span_dir = es.eigenvectors().col(0);
+        if (chord_dir.y() < 0) chord_dir = -chord_dir;
+        Plane p;
+        double smin = 1e300, smax = -1e300, first = 0, second = 0;
+        Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+        for (int n : list) {
+            const Eigen::Vector3d d = mesh.nodes[n] - centre;
+            const double s = d.dot(chord_dir);
+            smin = std::min(smin, s);
+            smax = std::max(smax, s);
+            p.mass += lumped[n];
+            first += lumped[n] * s;
+            moment += lumped[n] * d;
+        }
+        const Eigen::Vector3d cg = moment / p.mass;
+        for (int n : list) {
+            const Eigen::Vector3d d = mesh.nodes[n] - centre, r = d - cg;
+            second += lumped[n] * (r - r.dot(span_dir) * span_dir).squaredNorm();
+            p.k_m_axis += lumped[n] * (d - d.dot(span_dir) * span_dir).squaredNorm();
+        }
+        p.k_m_axis = std::sqrt(p.k_m_axis / p.mass);
+        p.chord = smax - smin;
+        p.cg_from_le = (smax - first / p.mass) / p.chord;
+        p.k_m = std::sqrt(second / p.mass);
+        planes[station] = p;
+    }
+    return planes;
+}
+
+void expectBalanced(const std::string& unbalanced_file, const std::string& balanced_file) {
+    const auto plain = bladePlanes(kDir + unbalanced_file), balanced = bladePlanes(kDir + balanced_file);
+    ASSERT_EQ(plain.size(), balanced.size());
+    ASSERT_GE(plain.size(), 40u);  // 16 + 8 blade elements: 48 planes outboard of the junction
+    // Table 4 radius of gyration k_m / R: blade element 2 (inboard, 0.5625 R) 0.02362, element 1 (outboard) 0.02236.
+    const double R = 0.9144, km_inboard = 0.02362 * R, km_outboard = 0.02236 * R;
+    double mass_plain = 0, mass_balanced = 0, worst_cg = 0, worst_km = 0;
+    for (const auto& [station, p] : plain) {
+        const Plane& b = balanced.at(station);
+        mass_plain += p.mass;
+        mass_balanced += b.mass;
+        // Same mass per plane: the script puts back exactly what it took from the density (3-point Gauss, as the
+        // mass matrix); a point mass lumped on a node of the wrong plane would move ~1/3 of a plane's mass.
+        EXPECT_NEAR(b.mass / p.mass, 1.0, 1e-6) << "station " << station;
+        // The box: CG at mid-chord (up to the rounding of the node coordinates).
+        EXPECT_NEAR(p.cg_from_le, 0.5, 1e-6) << "station " << station;
+        // Balanced: at the quarter chord (the lattice lines are at fixed chord fractions; 1e-4 = the rounding of
+        // the generated positions and of the density to 6 digits).
+        EXPECT_NEAR(b.cg_from_le, 0.25, 1e-4) << "station " << station;
+        // The polar inertia about the CG is the box's (same k_m to 1e-4; the script's default --inertia-about=cg) ...
+        EXPECT_NEAR(b.k_m / p.k_m, 1.0, 1e-4) << "station " << station;
+        // ... and about the pitch axis it grows by (0.25 c)^2 per unit mass, the parallel-axis term ...
+        EXPECT_NEAR(b.k_m_axis * b.k_m_axis, p.k_m * p.k_m + std::pow(0.25 * p.chord, 2), 1e-4 * p.k_m * p.k_m)
+            << "station " << station;
+        // ... and k_m is Table 4's (the equivalent sections are sized on it), except at the blade_2 / blade_1
+        // interface plane, which has the mean section of the two elements: 3 %.
+        const double km_table = p.chord > 0.071 ? km_inboard : km_outboard;
+        const double km_tolerance = std::abs(p.chord - 0.0727252) < 1e-4 || std::abs(p.chord - 0.0689207) < 1e-4 ? 1e-3 : 0.03;
+        EXPECT_NEAR(b.k_m / km_table, 1.0, km_tolerance) << "station " << station;
+        worst_cg = std::max(worst_cg, std::abs(b.cg_from_le - 0.25));
+        worst_km = std::max(worst_km, std::abs(b.k_m / p.k_m - 1.0));
+    }
+    std::printf("%s: %zu blade planes, mass %.6f kg (box %.6f kg), CG worst |x/c - 0.25| %.2e, k_m worst rel %.2e\n",
+                balanced_file.c_str(), balanced.size(), mass_balanced, mass_plain, worst_cg, worst_km);
+    EXPECT_NEAR(mass_balanced / mass_plain, 1.0, 1e-7);
+}
+}  // namespace
+
+TEST(BearinglessBalance, StabilityCaseHasQuarterChordCgWithTheBoxMassAndInertia) {
+    expectBalanced("stability_hover_two_path.toml", "stability_hover_two_path_balanced.toml");
+}
+
+TEST(BearinglessBalance, NonRotatingCaseHasQuarterChordCgWithTheBoxMassAndInertia) {
+    expectBalanced("bearingless_two_path.toml", "bearingless_two_path_balanced.toml");
+}
