@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "commands/rotating.hpp"
 #include "rotor3d/io/case_file.hpp"
 #include "rotor3d/io/model.hpp"
 
@@ -17,6 +18,12 @@ using namespace rotor3d;
 
 namespace {
 const std::string kDir = std::string(ROTOR3D_SOURCE_DIR) + "/examples/bearingless_itr/";
+
+std::string table2Note(double f, double measured) {
+    char text[64];
+    std::snprintf(text, sizeof text, ", Table 2 %.2f Hz (%+.1f %%)", measured, 100.0 * (f / measured - 1.0));
+    return text;
+}
 
 struct Plane {
     double mass = 0, cg_from_le = 0, chord = 0;
@@ -85,6 +92,15 @@ std::map<int, Plane> bladePlanes(const std::string& file) {
     return planes;
 }
 
+std::map<std::string, double> frequencies(const CaseFile& c, double rpm) {
+    const Model model = buildModel(c);
+    const auto system = makeStructuralSystem(model);
+    const LabelledModes m = modesAt(c, model, *system, rpm, nullptr, true);
+    std::map<std::string, double> f;
+    for (std::size_t k = 0; k < m.labels.size(); ++k) f[m.labels[k]] = m.modes.frequency_hz[k];
+    return f;
+}
+
 void expectBalanced(const std::string& unbalanced_file, const std::string& balanced_file) {
     const auto plain = bladePlanes(kDir + unbalanced_file), balanced = bladePlanes(kDir + balanced_file);
     ASSERT_EQ(plain.size(), balanced.size());
@@ -129,4 +145,35 @@ TEST(BearinglessBalance, StabilityCaseHasQuarterChordCgWithTheBoxMassAndInertia)
 
 TEST(BearinglessBalance, NonRotatingCaseHasQuarterChordCgWithTheBoxMassAndInertia) {
     expectBalanced("bearingless_two_path.toml", "bearingless_two_path_balanced.toml");
+}
+
+TEST(BearinglessBalance, FrequenciesStayAtTable2AndTheUnbalancedModel) {
+    // The balance keeps mass, spanwise distribution, flap inertia and k_m about the section CG, so the modes must
+    // stay where the unbalanced two-path model has them (test_bearingless_two_path: Table 2 with its tolerances).
+    // What moves them: the CG 0.25 c ahead of the elastic axis (mid-chord) couples flap and torsion inertially.
+    // Non-rotating the shifts are 0.03-1.4 % (flap3 the most): tolerance 2 %. At 817 rpm torsion1 (62 Hz) lies
+    // between flap2 (39 Hz) and flap3 (78 Hz) and the coupled modes repel: flap2 -3.4 %, flap3 -2.3 %, torsion1
+    // +2.9 % (docs/verification.md): tolerance 5 %. Keeping k_m about the pitch axis instead (bearingless_balance.py
+    // --inertia-about=pitch-axis) moves the non-rotating torsion1 to 111 Hz (+84 %): the test tells the two apart.
+    const CaseFile plain = readCaseFile(kDir + "bearingless_two_path.toml");
+    const CaseFile balanced = readCaseFile(kDir + "bearingless_two_path_balanced.toml");
+    const std::map<std::string, std::pair<double, double>> measured = {
+        {"flap1", {3.13, 0.03}}, {"lag1", {7.90, 0.04}}, {"flap2", {18.52, 0.03}},
+        {"flap3", {55.56, 0.12}}, {"torsion1", {60.05, 0.01}}, {"lag2", {73.94, 0.12}}};
+    for (const double rpm : {0.0, 817.0}) {
+        CaseFile p = plain, b = balanced;
+        p.rotor.rpm = b.rotor.rpm = rpm;
+        const auto fp = frequencies(p, rpm), fb = frequencies(b, rpm);
+        for (const auto& [mode, m] : measured) {
+            ASSERT_TRUE(fb.count(mode) && fp.count(mode)) << mode << " at " << rpm << " rpm";
+            std::printf("%4.0f rpm %-9s unbalanced %8.3f Hz, balanced %8.3f Hz (%+.2f %%)%s\n", rpm, mode.c_str(),
+                        fp.at(mode), fb.at(mode), 100.0 * (fb.at(mode) / fp.at(mode) - 1.0),
+                        rpm == 0.0 ? table2Note(fb.at(mode), m.first).c_str() : "");
+            EXPECT_NEAR(fb.at(mode) / fp.at(mode), 1.0, rpm == 0.0 ? 0.02 : 0.05) << mode << " at " << rpm << " rpm";
+            // Table 2 is non-rotating; torsion1 (the pitch link was fitted to it on the unbalanced model): 1 %.
+            if (rpm == 0.0) {
+                EXPECT_NEAR(fb.at(mode) / m.first, 1.0, m.second) << mode;
+            }
+        }
+    }
 }
