@@ -7,8 +7,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "commands/rotating.hpp"
 #include "rotor3d/io/case_file.hpp"
@@ -176,4 +180,26 @@ TEST(BearinglessBalance, FrequenciesStayAtTable2AndTheUnbalancedModel) {
             }
         }
     }
+}
+
+TEST(BearinglessBalance, GeneratedCasesAreTheScriptsOutput) {
+    // The committed *_balanced.toml files are scripts/bearingless_balance.py's output (README's commands): not hand-edited.
+    if (std::system("/usr/bin/python3 -c 'import numpy, tomllib' > /dev/null 2>&1") != 0)
+        GTEST_SKIP() << "/usr/bin/python3 with numpy and tomllib (3.11) not available";
+    const std::string src = ROTOR3D_SOURCE_DIR;
+    const std::filesystem::path out = std::filesystem::temp_directory_path() / "rotor3d_test_bearingless_balance.toml";
+    auto slurp = [](const std::string& path) {
+        std::ifstream in(path);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    };
+    for (const auto& [source, options] : {std::pair<std::string, std::string>{"bearingless_two_path", ""},
+                                          {"stability_hover_two_path", " --static-load-steps=100"}}) {
+        const std::string command = "cd '" + src + "' && /usr/bin/python3 scripts/bearingless_balance.py examples/bearingless_itr/" +
+                                    source + ".toml" + options + " > '" + out.string() + "'";
+        ASSERT_EQ(std::system(command.c_str()), 0) << command;
+        EXPECT_EQ(slurp(out.string()), slurp(kDir + source + "_balanced.toml")) << source << ": rerun " << command;
+    }
+    std::filesystem::remove(out);
 }
