@@ -5,7 +5,8 @@
 # trim iterations, revolutions, controls, residual and the last revolution's periodic change.
 # Usage: [ROTOR3D_BIN=path/to/rotor3d] scripts/bench_trim.sh [variant]
 #   variant: rigid (default: jacobian = start = "rigid_blade", delayed feedback), slow (the same with the slow-mode
-#   extrapolation instead of the delayed feedback), fd (the example as it is)
+#   extrapolation instead of the delayed feedback), fd (the example as it is), freewake (rigid, with [flight] inflow =
+#   "free_wake" and a 2 + 1 turn wake at the 7.5 deg step: the issue's free-wake trim)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 variant="${1:-rigid}"
@@ -14,10 +15,14 @@ work="$(mktemp -d)"
 case_file="$here/examples/mars_blade/.bench_trim.toml"
 trap 'rm -rf "$work" "$case_file"' EXIT
 cp "$here/examples/mars_blade/forward_flight.toml" "$case_file"
-if [[ "$variant" == rigid || "$variant" == slow ]]; then
+if [[ "$variant" == rigid || "$variant" == slow || "$variant" == freewake ]]; then
   sed -i 's/^max_revolutions = .*/max_revolutions = 4\njacobian = "rigid_blade"\nstart = "rigid_blade"/' "$case_file"
   solver=delayed_feedback; [[ "$variant" == slow ]] && solver=slow_modes
   sed -i "s/^revolutions = 4$/revolutions = 4\nperiodic_solver = \"$solver\"/" "$case_file"
+fi
+if [[ "$variant" == freewake ]]; then
+  sed -i 's/^inflow = "drees"/inflow = "free_wake"/' "$case_file"
+  printf '\n[wake]\nturns = 2.0\nfar_wake_turns = 1.0\n' >> "$case_file"
 fi
 # Passive OpenMP waiting: on a shared machine spinning threads starve each other (tests/cli_run.hpp).
 OMP_WAIT_POLICY=passive /usr/bin/time -v "$bin" trim "$case_file" --threads 2 --out "$work/trim" 2> "$work/time.txt" | \

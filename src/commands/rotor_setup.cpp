@@ -99,6 +99,11 @@ RotorCase makeRotorCase(const RunContext& ctx, bool aero, const JointPulse& puls
     so.periodic_tolerance = t.periodic_tolerance;
     so.extrapolation_depth = t.periodic_solver == "extrapolation" ? t.extrapolation_revolutions : 0;
     so.slow_modes = t.periodic_solver == "slow_modes" ? t.slow_modes : 0;
+    // Measured on the Mars trim (docs/benchmarks.md, session 9): the slow-mode extrapolation of the structure
+    // diverges with the marched free wake (the wake's own slow dynamics are not in the revolution map it fits).
+    if (so.slow_modes > 0 && c.flight.inflow == "free_wake")
+        fmt::print(stderr, "rotor3d: warning: {}: [transient] periodic_solver = \"slow_modes\" with [flight] inflow = \"free_wake\" "
+                           "diverged on the Mars trim; \"delayed_feedback\" converged\n", c.path.string());
     so.pulse_dof = pulse.dof;
     so.pulse_amplitude = pulse.amplitude;
     so.pulse_start = pulse.start;
