@@ -14,7 +14,7 @@
 #include <set>
 #include <sstream>
 
-#include "commands/rotating.hpp"
+#include "labelled_frequencies.hpp"
 #include "rotor3d/io/case_file.hpp"
 #include "rotor3d/io/model.hpp"
 
@@ -96,14 +96,7 @@ std::map<int, Plane> bladePlanes(const std::string& file) {
     return planes;
 }
 
-std::map<std::string, double> frequencies(const CaseFile& c, double rpm) {
-    const Model model = buildModel(c);
-    const auto system = makeStructuralSystem(model);
-    const LabelledModes m = modesAt(c, model, *system, rpm, nullptr, true);
-    std::map<std::string, double> f;
-    for (std::size_t k = 0; k < m.labels.size(); ++k) f[m.labels[k]] = m.modes.frequency_hz[k];
-    return f;
-}
+std::map<std::string, double> frequencies(const CaseFile& c, double rpm) { return rotor3d::testing::labelledFrequencies(c, rpm); }
 
 void expectBalanced(const std::string& unbalanced_file, const std::string& balanced_file) {
     const auto plain = bladePlanes(kDir + unbalanced_file), balanced = bladePlanes(kDir + balanced_file);

@@ -7,21 +7,14 @@
 #include <cstdio>
 #include <map>
 
-#include "commands/rotating.hpp"
+#include "labelled_frequencies.hpp"
 #include "rotor3d/io/case_file.hpp"
 #include "rotor3d/io/model.hpp"
 
 using namespace rotor3d;
 
 namespace {
-std::map<std::string, double> frequencies(const CaseFile& c, double rpm) {
-    const Model model = buildModel(c);
-    const auto system = makeStructuralSystem(model);
-    const LabelledModes m = modesAt(c, model, *system, rpm, nullptr, true);
-    std::map<std::string, double> f;
-    for (std::size_t k = 0; k < m.labels.size(); ++k) f[m.labels[k]] = m.modes.frequency_hz[k];
-    return f;
-}
+std::map<std::string, double> frequencies(const CaseFile& c, double rpm) { return rotor3d::testing::labelledFrequencies(c, rpm); }
 const std::string kCase = std::string(ROTOR3D_SOURCE_DIR) + "/examples/bearingless_itr/bearingless_two_path.toml";
 }  // namespace
 
